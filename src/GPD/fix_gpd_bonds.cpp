@@ -28,7 +28,7 @@ using namespace FixConst;
 
 FixGPDBonds::FixGPDBonds(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), maxbond(0), npartner(nullptr), partner(nullptr), ref(nullptr),
-    omega(nullptr), bondbits(nullptr), lcorr(nullptr), state(nullptr), topology_stamp(0), bonds_created(false),
+    omega(nullptr), bondbits(nullptr), lcorr(nullptr), stiffness(nullptr), state(nullptr), topology_stamp(0), bonds_created(false),
     x0(nullptr), list(nullptr), grown(0), prd0{0.0, 0.0, 0.0}
 {
   if (narg != 3)
@@ -56,6 +56,7 @@ FixGPDBonds::~FixGPDBonds()
   memory->destroy(omega);
   memory->destroy(bondbits);
   memory->destroy(lcorr);
+  memory->destroy(stiffness);
   memory->destroy(state);
   memory->destroy(x0);
 }
@@ -300,6 +301,7 @@ void FixGPDBonds::grow_arrays(int nmax)
   memory->grow(npartner, nmax, "gpd/bonds:npartner");
   memory->grow(state, nmax, "gpd/bonds:state");
   memory->grow(lcorr, nmax, 9, "gpd/bonds:lcorr");
+  memory->grow(stiffness, nmax, "gpd/bonds:stiffness");
   memory->grow(x0, nmax, 3, "gpd/bonds:x0");
   if (maxbond > 0) {
     memory->grow(partner, nmax, maxbond, "gpd/bonds:partner");
@@ -310,6 +312,7 @@ void FixGPDBonds::grow_arrays(int nmax)
   for (int i = oldmax; i < nmax; i++) {    // atoms that appear later carry no bonds
     npartner[i] = 0;
     state[i] = CORRECTION_STALE;
+    stiffness[i] = 1.0;
   }
   grown = nmax;
 }
@@ -319,6 +322,7 @@ void FixGPDBonds::copy_arrays(int i, int j, int)
   npartner[j] = npartner[i];
   state[j] = state[i];
   std::memcpy(lcorr[j], lcorr[i], 9 * sizeof(double));
+  stiffness[j] = stiffness[i];
   std::memcpy(x0[j], x0[i], 3 * sizeof(double));
   const int n = npartner[i];
   if (n > 0) {
@@ -335,6 +339,7 @@ int FixGPDBonds::pack_atom(int i, double *buf) const
   buf[m++] = npartner[i];
   buf[m++] = state[i];
   for (int k = 0; k < 9; k++) buf[m++] = lcorr[i][k];
+  buf[m++] = stiffness[i];
   for (int d = 0; d < 3; d++) buf[m++] = x0[i][d];
   for (int k = 0; k < npartner[i]; k++) {
     buf[m++] = ubuf(partner[i][k]).d;
@@ -353,6 +358,7 @@ int FixGPDBonds::unpack_atom(int i, const double *buf)
   npartner[i] = (int) buf[m++];
   state[i] = (int) buf[m++];
   for (int k = 0; k < 9; k++) lcorr[i][k] = buf[m++];
+  stiffness[i] = buf[m++];
   for (int d = 0; d < 3; d++) x0[i][d] = buf[m++];
   if (npartner[i] > maxbond)
     error->one(FLERR, "Fix {}: atom carries {} bonds but only {} slots exist (corrupt restart?)", style,
@@ -397,7 +403,7 @@ void FixGPDBonds::unpack_restart(int nlocal, int nth)
 
 int FixGPDBonds::size_restart(int i)
 {
-  return 1 + 2 + 9 + 3 + 6 * npartner[i];
+  return 1 + 2 + 9 + 1 + 3 + 6 * npartner[i];
 }
 
 int FixGPDBonds::maxsize_restart()

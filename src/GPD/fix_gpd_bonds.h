@@ -56,6 +56,7 @@ class FixGPDBonds : public Fix {
   double **omega;       // integrity, 1 intact, 0 broken
   int **bondbits;       // BondBits: how the bond broke, or that it crosses a flaw
   double **lcorr;       // L_i, row-major 3x3 (upper-left DxD used in 2D)
+  double *stiffness;    // g_i = 1 - D_i^f, stiffness factor from fracture damage (eq. 10c)
   int *state;           // StateBits
   int topology_stamp;   // incremented when local indices of partners may have changed
   double **x0;          // reference position (unwrapped, at bond creation), local + ghost
@@ -73,7 +74,7 @@ class FixGPDBonds : public Fix {
   void create_bonds();
   void check_bonds();
   void resize_slots(int newmax);
-  int per_atom_values() const { return 2 + 3 + 6 * maxbond + 9; }
+  int per_atom_values() const { return 2 + 3 + 6 * maxbond + 9 + 1; }
   int pack_atom(int i, double *buf) const;
   int unpack_atom(int i, const double *buf);
 };

@@ -20,17 +20,20 @@
 #include "memory.h"
 #include "update.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <utility>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), weibull(false), weibull_m(0.0), weibull_seed(0), sigma_t_override(-1.0),
-    force_a(false), flaws_applied(false), pair(nullptr), bonds(nullptr), nmax(0), sigma(nullptr),
+    force_a(false), cone_auto(true), cone(0.0),
+    flaws_applied(false), pair(nullptr), bonds(nullptr), nmax(0), sigma(nullptr),
     damage(nullptr), ndamage(0)
 {
   for (double &v : hb_override) v = std::numeric_limits<double>::quiet_NaN();    // not given
@@ -53,6 +56,19 @@ FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
       need(1, "a value");
       if (strcmp(arg[iarg + 1], "brittle") != 0)
         error->all(FLERR, "fix gpd/damage: unknown law '{}'; available: brittle", arg[iarg + 1]);
+      iarg += 2;
+    } else if (key == "cone") {
+      need(1, "an angle in degrees or auto");
+      if (strcmp(arg[iarg + 1], "auto") == 0) {
+        cone_auto = true;
+      } else {
+        cone_auto = false;
+        const double deg = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+        if (!(deg >= 0.0 && deg <= 90.0))
+          error->all(FLERR, "fix gpd/damage: cone must be auto or an angle in [0, 90] degrees (got {})",
+                     arg[iarg + 1]);
+        cone = deg * M_PI / 180.0;
+      }
       iarg += 2;
     } else if (key == "weibull") {
       need(2, "a modulus and a seed");
@@ -107,8 +123,8 @@ FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else {
       error->all(FLERR,
-                 "fix gpd/damage: unknown keyword '{}'; known: every, law, weibull, flaw, sigma_t, "
-                 "sigma_c, m_b, s, a, force_a",
+                 "fix gpd/damage: unknown keyword '{}'; known: every, law, cone, weibull, "
+                 "flaw, sigma_t, sigma_c, m_b, s, a, force_a",
                  key);
     }
   }
@@ -207,6 +223,17 @@ void FixGPDDamage::init()
     st.sigma_t = sigma_t_override > 0.0 ? sigma_t_override : (m->sigma_t > 0.0 ? m->sigma_t : st.hb.tensile_limit());
     if (!(st.sigma_t > 0.0))
       error->all(FLERR, "fix gpd/damage: tensile strength of type {} is zero (s = 0): give sigma_t", t);
+    // the envelope closes at s sigma_c / m_b: a larger tension cut-off could never be reached
+    // on every plane, so it is lowered to the tip (decisions.rst, "tension cut-off")
+    if (st.sigma_t > st.hb.tensile_limit()) {
+      if (comm->me == 0)
+        utils::logmesg(lmp,
+                       "fix gpd/damage: type {}: sigma_t {:.6g} is above the Hoek-Brown tip s sigma_c / m_b "
+                       "= {:.6g}; the tip is used as the tension cut-off\n",
+                       t, st.sigma_t, st.hb.tensile_limit());
+      st.sigma_t = st.hb.tensile_limit();
+    }
+
   }
 
   // the group must contain particles that carry bonds
@@ -234,8 +261,53 @@ void FixGPDDamage::setup_pre_force(int)
 {
   grow_work();
   if (bonds->created() && !flaws_applied) apply_flaws();
+  if (bonds->created()) {
+    if (cone_auto) cone = automatic_cone();
+    if (comm->me == 0)
+      utils::logmesg(lmp, "fix gpd/damage: law brittle, cone {:.4g} deg{}\n", cone * 180.0 / M_PI,
+                     cone_auto ? " (auto)" : "");
+  }
   update_damage();
 }
+
+/* ----------------------------------------------------------------------
+   cone auto (eq. 22d): the largest plane-covering angle of the particles with a full
+   support (at least 90 % of the most bonds any particle has). In 3D a deterministic
+   sample of about 200 of them (by tag) is used: the covering angle is costly there.
+------------------------------------------------------------------------- */
+
+double FixGPDDamage::automatic_cone()
+{
+  const int nlocal = atom->nlocal;
+  const int dim = domain->dimension;
+  const int *mask = atom->mask;
+  const tagint *tag = atom->tag;
+  int np_local = 0, np_max = 0;
+  for (int i = 0; i < nlocal; i++)
+    if ((mask[i] & groupbit) && pair->has_material(atom->type[i])) np_local = std::max(np_local, bonds->npartner[i]);
+  MPI_Allreduce(&np_local, &np_max, 1, MPI_INT, MPI_MAX, world);
+  auto qualifies = [&](int i) {
+    return (mask[i] & groupbit) && pair->has_material(atom->type[i]) && 10 * bonds->npartner[i] >= 9 * np_max;
+  };
+  bigint nq_local = 0, nq = 0;
+  for (int i = 0; i < nlocal; i++)
+    if (qualifies(i)) ++nq_local;
+  MPI_Allreduce(&nq_local, &nq, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  const bigint stride = dim == 2 ? 1 : std::max((bigint) 1, nq / 200);
+  double worst_local = 0.0, worst = 0.0;
+  std::vector<double> dirs;
+  for (int i = 0; i < nlocal; i++) {
+    if (!qualifies(i) || (stride > 1 && tag[i] % stride != 0)) continue;
+    dirs.clear();
+    for (int k = 0; k < bonds->npartner[i]; k++)
+      for (int d = 0; d < 3; d++) dirs.push_back(bonds->ref[i][3 * k + d]);
+    worst_local = std::max(worst_local, gpd::plane_covering_angle(dirs.data(), bonds->npartner[i], dim));
+  }
+  MPI_Allreduce(&worst_local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
+  return worst;
+}
+
+
 
 /* ----------------------------------------------------------------------
    Bonds whose reference segment crosses a flaw are created broken (theory §3.4). The
@@ -309,8 +381,20 @@ void FixGPDDamage::evaluate()
 {
   grow_work();
   const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; i++) pair->cauchy_stress(i, sigma[i]);
+  for (int i = 0; i < nlocal; i++) pair->cauchy_stress(i, sigma[i], true);    // effective stress
   comm->forward_comm(this);
+  // gauges of the elastic domain (eq. 22e): bonds between particles well inside it are skipped
+  const int nall = nlocal + atom->nghost;
+  gauge.resize(nall);
+  for (int i = 0; i < nall; i++) {
+    const int t = atom->type[i];
+    gauge[i] = pair->has_material(t) ? gpd::failure_gauge(strength[t].hb, strength[t].sigma_t,
+                                                          gpd::from_voigt(Eigen::Map<const gpd::Voigt6>(sigma[i])),
+                                                          domain->dimension)
+                                     : 0.0;
+  }
+  // the smallest Weibull factor any bond can have is not bounded: with weibull, the screen
+  // uses the bond's own factor, drawn only when the gauges come close
 
   double **x = atom->x;
   const int *mask = atom->mask;
@@ -325,6 +409,9 @@ void FixGPDDamage::evaluate()
       if (bonds->omega[i][k] == 0.0) continue;
       const int j = pair->partner_index(i, k);
       if (j < 0 || !(mask[j] & groupbit) || !pair->has_material(type[j])) continue;
+      const bool same_strength = type[i] == type[j];
+      const double gmean = 0.5 * (gauge[i] + gauge[j]);
+      if (same_strength && !weibull && gmean < SCREEN_MARGIN) continue;
       gpd::Vec3 n(0.0, 0.0, 0.0);
       for (int d = 0; d < dim; d++) n[d] = x[j][d] - x[i][d];
       const double r = n.norm();
@@ -332,16 +419,16 @@ void FixGPDDamage::evaluate()
       n /= r;
       gpd::Voigt6 sv;
       for (int c = 0; c < 6; c++) sv[c] = 0.5 * (sigma[i][c] + sigma[j][c]);
-      const gpd::PlaneTraction tr = gpd::plane_traction(gpd::from_voigt(sv), n);
       const Strength &st = bond_strength(type[i], type[j]);
       const double lambda =
           weibull ? weibull_scale(gpd::pair_uniform(weibull_seed, tag[i], bonds->partner[i][k])) : 1.0;
-      const gpd::Onset onset = gpd::bond_onset(st.hb, st.sigma_t, lambda, tr);
-      if (onset == gpd::Onset::None) continue;
+      if (same_strength && gmean < SCREEN_MARGIN * lambda) continue;
+      const gpd::PlaneFailure pf = gpd::bond_failure(st.hb, st.sigma_t, lambda, gpd::from_voigt(sv), n, cone, dim);
+      if (pf.ratio < 1.0) continue;
       bonds->omega[i][k] = 0.0;
-      bonds->bondbits[i][k] |= onset == gpd::Onset::Tension ? FixGPDBonds::BROKEN_TENSION : FixGPDBonds::BROKEN_SHEAR;
+      bonds->bondbits[i][k] |= pf.mode == gpd::Onset::Tension ? FixGPDBonds::BROKEN_TENSION : FixGPDBonds::BROKEN_SHEAR;
       bonds->mark_changed(i);
-      if (tag[i] < bonds->partner[i][k]) mine[onset == gpd::Onset::Tension ? 0 : 1] += 1.0;
+      if (tag[i] < bonds->partner[i][k]) mine[pf.mode == gpd::Onset::Tension ? 0 : 1] += 1.0;
     }
   }
   double total[2];

@@ -43,6 +43,9 @@ class FixGPDDamage : public Fix {
     gpd::HoekBrown hb;
     double sigma_t;
   };
+  // bonds whose mean gauge is below this fraction of lambda cannot fail (eq. 22e); the
+  // margin covers round-off of the gauge bound
+  static constexpr double SCREEN_MARGIN = 1.0 - 1e-9;
 
   std::vector<Flaw> flaws;
   bool weibull;
@@ -51,6 +54,8 @@ class FixGPDDamage : public Fix {
   double sigma_t_override;
   double hb_override[4];    // sigma_c, m_b, s, a; NaN when not given
   bool force_a;
+  bool cone_auto;
+  double cone;           // half-angle of the planes a bond stands for, radians (eq. 22b)
   bool flaws_applied;
 
   std::vector<Strength> strength;    // per material of the pair
@@ -59,6 +64,7 @@ class FixGPDDamage : public Fix {
 
   double nbroken[3];    // tension, shear, flaw pairs (global, each bond once)
   int nmax;
+  std::vector<double> gauge;    // failure gauge of local and ghost atoms, work array
   double **sigma;       // Cauchy stress of local and ghost atoms (Voigt), work array
   double *damage;       // per-atom D_i, migrates with the atoms (valid on every step)
   int ndamage;          // rows allocated in damage
@@ -66,6 +72,7 @@ class FixGPDDamage : public Fix {
   void apply_flaws();
   void evaluate();
   void update_damage();
+  double automatic_cone();
   const Strength &bond_strength(int itype, int jtype) const;
   void grow_work();
 };

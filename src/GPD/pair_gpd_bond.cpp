@@ -467,7 +467,14 @@ template <int D> void PairGPDBond::update_corrections()
     int &st = bonds->state[i];
     if (!(st & FixGPDBonds::CORRECTION_STALE)) continue;
     gpd::Mat<D> M = gpd::Mat<D>::Zero();
+    double wsum = 0.0, wdamaged = 0.0;    // fracture damage D_i^f, eq. (26): flaw faces excluded
     for (int k = 0; k < bonds->npartner[i]; k++) {
+      if (!(bonds->bondbits[i][k] & FixGPDBonds::FLAW)) {
+        const double *Xr = &bonds->ref[i][3 * k];
+        const double w = kernel->value(std::sqrt(Xr[0] * Xr[0] + Xr[1] * Xr[1] + Xr[2] * Xr[2]));
+        wsum += w;
+        wdamaged += (1.0 - bonds->omega[i][k]) * w;
+      }
       const size_t s = (size_t) i * slots + k;
       if (bond_j[s] < 0) continue;
       const gpd::Vec<D> g = Eigen::Map<const gpd::Vec<D>>(&bond_g[s * D]);
@@ -480,6 +487,8 @@ template <int D> void PairGPDBond::update_corrections()
     Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Lfull(bonds->lcorr[i]);
     Lfull.setZero();
     Lfull.topLeftCorner<D, D>() = L;
+    // stiffness factor g_i = 1 - D_i^f of the damaged law (eq. 10c)
+    bonds->stiffness[i] = wsum > 0.0 ? std::max(0.0, 1.0 - wdamaged / wsum) : 1.0;
     st &= ~FixGPDBonds::CORRECTION_STALE;
     if (ok)
       st &= ~FixGPDBonds::FRAGMENT;
@@ -564,7 +573,7 @@ template <int D> void PairGPDBond::compute_dim(int /*eflag*/, int /*vflag*/)
     const int mat = material_index[type[i]];
     Mat P;
     double w = 0.0;
-    gpd::svk_piola<D>(Fi, elastic[mat], P, w);
+    gpd::svk_piola<D>(Fi, elastic[mat], P, w, bonds->stiffness[i]);
     const Vec xi = Eigen::Map<const Vec>(x[i]);
     Mat Q = Mat::Zero();
     Vec fhg = Vec::Zero();
@@ -698,17 +707,18 @@ void PairGPDBond::deformation_gradient(int i, double F[9]) const
     for (int b = 0; b < D; b++) F[3 * a + b] = defgrad[i][D * a + b];
 }
 
-void PairGPDBond::cauchy_stress(int i, double sigma[6]) const
+void PairGPDBond::cauchy_stress(int i, double sigma[6], bool effective) const
 {
   for (int c = 0; c < 6; c++) sigma[c] = 0.0;
   const int D = domain->dimension;
   if (defgrad[i][D * D] != 0.0) return;    // fragment or not a GPD particle
   const auto &c = elastic[material_index[atom->type[i]]];
+  const double g = effective ? 1.0 : bonds->stiffness[i];
   gpd::Mat3 s;
   if (D == 2)
-    s = gpd::svk_cauchy<2>(load<2>(defgrad[i]), c);
+    s = gpd::svk_cauchy<2>(load<2>(defgrad[i]), c, g);
   else
-    s = gpd::svk_cauchy<3>(load<3>(defgrad[i]), c);
+    s = gpd::svk_cauchy<3>(load<3>(defgrad[i]), c, g);
   const gpd::Voigt6 vgt = gpd::to_voigt(s);
   for (int k = 0; k < 6; k++) sigma[k] = vgt[k];
 }

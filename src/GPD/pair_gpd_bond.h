@@ -55,7 +55,8 @@ class PairGPDBond : public Pair {
   // per-atom state of the last force evaluation (local atoms)
   bool state_valid() const { return state_ready; }
   void deformation_gradient(int i, double F[9]) const;    // row-major 3x3
-  void cauchy_stress(int i, double sigma[6]) const;       // xx yy zz xy xz yz
+  // xx yy zz xy xz yz; effective: of the undamaged material (what damage is judged by)
+  void cauchy_stress(int i, double sigma[6], bool effective = false) const;
   double reference_volume(int i) const;
   int intact_bonds(int i) const;
   bool is_fragment(int i) const;

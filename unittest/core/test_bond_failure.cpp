@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <random>
 #include <set>
+#include <vector>
 
 namespace {
 
@@ -311,4 +312,157 @@ TEST(BondFailure, SegmentCrossesRectangle3d)
     const double P[3] = {0.2, 0.1, 0.5}, Q[3] = {1.8, 0.9, 1.5};
     EXPECT_TRUE(gpd::segment_crosses_rectangle_3d(P, Q, C, V, U));
   }
+}
+
+// ---- failure ratio, cone of planes (eqs. 22a-22d) -----------------------------------
+
+namespace {
+
+// a stress (tension positive) with principal values s_a, s_b, s_c along a random rotation
+Mat3 rotated_stress(std::mt19937 &rng, double s_a, double s_b, double s_c, bool in_plane)
+{
+  std::uniform_real_distribution<double> ang(0.0, 2.0 * M_PI);
+  Mat3 R;
+  if (in_plane)
+    R = Eigen::AngleAxisd(ang(rng), Vec3::UnitZ()).toRotationMatrix();
+  else
+    R = (Eigen::AngleAxisd(ang(rng), Vec3::UnitZ()) * Eigen::AngleAxisd(ang(rng), Vec3::UnitY()) *
+         Eigen::AngleAxisd(ang(rng), Vec3::UnitX()))
+            .toRotationMatrix();
+  return R * Vec3(s_a, s_b, s_c).asDiagonal() * R.transpose();
+}
+
+}    // namespace
+
+TEST(BondFailure, PlaneFailureRatioAgreesWithOnset)
+{
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const gpd::HoekBrown hb = make_hb(100e6, 15.0, 1.0, 0.5);
+  for (int c = 0; c < 2000; ++c) {
+    const Mat3 sig = rotated_stress(rng, 8e6 * u(rng), 60e6 * u(rng), 150e6 * u(rng), false);
+    Vec3 n(u(rng), u(rng), u(rng));
+    n.normalize();
+    const PlaneTraction tr = gpd::plane_traction(sig, n);
+    for (double lambda : {1.0, 0.7, 1.3}) {
+      const Onset on = gpd::bond_onset(hb, 5e6, lambda, tr);
+      const gpd::PlaneFailure pf = gpd::plane_failure(hb, 5e6, lambda, tr);
+      EXPECT_EQ(on != Onset::None, pf.ratio >= 1.0);
+      if (on != Onset::None) EXPECT_EQ(on, pf.mode);
+    }
+  }
+}
+
+// With a cone of 90 degrees every bond sees the worst plane: a state on the principal
+// Hoek-Brown criterion has ratio 1 (to 1e-8), and 0.99 / 1.01 of it lies inside / outside.
+TEST(BondFailure, FullConeReproducesPrincipalCriterion)
+{
+  std::mt19937 rng(20261214);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  double worst = 0.0;
+  for (int dim : {3, 2}) {
+    for (int c = 0; c < 1000; ++c) {
+      const gpd::HoekBrown hb =
+          make_hb(50e6 + 200e6 * u01(rng), 2.0 + 30.0 * u01(rng), 0.05 + 0.95 * u01(rng), 0.5 + 0.15 * u01(rng));
+      const double tl = hb.tensile_limit();
+      const double s3 = -0.95 * tl + u01(rng) * (0.5 * hb.sigma_c + 0.95 * tl);    // compression positive
+      const double s1 = hb.principal_strength(s3);
+      const double s2 = s3 + u01(rng) * (s1 - s3);
+      // tension positive; in 2D the intermediate stress is the out-of-plane one
+      const Mat3 sig = dim == 3 ? rotated_stress(rng, -s1, -s2, -s3, false) : rotated_stress(rng, -s1, -s3, -s2, true);
+      Vec3 n(u01(rng) - 0.5, u01(rng) - 0.5, dim == 3 ? u01(rng) - 0.5 : 0.0);
+      n.normalize();
+      const double ratio = gpd::bond_failure(hb, tl, 1.0, sig, n, 0.5 * M_PI, dim).ratio;
+      worst = std::max(worst, std::fabs(ratio - 1.0));
+      EXPECT_NEAR(ratio, 1.0, 1e-8) << "dim " << dim << " case " << c << " s3' " << s3 << " s1' " << s1;
+      EXPECT_LT(gpd::bond_failure(hb, tl, 1.0, 0.99 * sig, n, 0.5 * M_PI, dim).ratio, 1.0);
+      EXPECT_GT(gpd::bond_failure(hb, tl, 1.0, 1.01 * sig, n, 0.5 * M_PI, dim).ratio, 1.0);
+      // the strict bond plane never fails before the principal criterion
+      EXPECT_LE(gpd::bond_failure(hb, tl, 1.0, sig, n, 0.0, dim).ratio, 1.0 + 1e-8);
+    }
+  }
+  std::printf("[ BF ] full cone: worst |ratio - 1| on the principal criterion %.2e\n", worst);
+}
+
+TEST(BondFailure, PlaneCoveringAngleOfLattices)
+{
+  // square lattice, support radius 3 dx (h = 1.5 dx): directions at 0, 26.6, 45, 63.4, 90 ...
+  std::vector<double> d;
+  for (int i = -2; i <= 2; ++i)
+    for (int j = -2; j <= 2; ++j)
+      if ((i || j) && i * i + j * j < 9) {
+        d.push_back(i);
+        d.push_back(j);
+        d.push_back(0.0);
+      }
+  const int nd = (int) d.size() / 3;
+  EXPECT_NEAR(gpd::plane_covering_angle(d.data(), nd, 2), 0.5 * std::atan(0.5), 1e-14);
+  // one direction: every plane within 90 deg; none: pi/2
+  const double x[3] = {1.0, 0.0, 0.0};
+  EXPECT_NEAR(gpd::plane_covering_angle(x, 1, 2), 0.5 * M_PI, 1e-14);
+  EXPECT_EQ(gpd::plane_covering_angle(x, 0, 2), 0.5 * M_PI);
+  // 3D: the three axes leave the cube diagonal at acos(1/sqrt 3) = 54.7 deg (within the
+  // test-normal resolution of about 2 deg)
+  const double axes[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  EXPECT_NEAR(gpd::plane_covering_angle(axes, 3, 3), std::acos(1.0 / std::sqrt(3.0)), 0.035);
+  EXPECT_LE(gpd::plane_covering_angle(axes, 3, 3), std::acos(1.0 / std::sqrt(3.0)) + 1e-12);
+}
+
+// On the square lattice with the covering cone the first bond of a uniform uniaxial
+// compression fails at sigma_c (not at the 1.56 sigma_c of the strict bond planes).
+TEST(BondFailure, LatticeWithCoveringConeFailsAtSigmaC)
+{
+  const gpd::HoekBrown hb = make_hb(200e6, 32.0, 1.0, 0.5);
+  std::vector<Vec3> dirs;
+  std::vector<double> flat;
+  for (int i = -2; i <= 2; ++i)
+    for (int j = -2; j <= 2; ++j)
+      if ((i || j) && i * i + j * j < 9) {
+        dirs.emplace_back(i, j, 0.0);
+        dirs.back().normalize();
+        for (int k = 0; k < 3; ++k) flat.push_back(dirs.back()[k]);
+      }
+  const double cone = gpd::plane_covering_angle(flat.data(), (int) dirs.size(), 2);
+  auto worst = [&](double p, double cone_angle) {
+    Mat3 sig = Mat3::Zero();
+    sig(1, 1) = -p;
+    double r = 0.0;
+    for (const Vec3 &n : dirs) r = std::max(r, gpd::bond_failure(hb, hb.tensile_limit(), 1.0, sig, n, cone_angle, 2).ratio);
+    return r;
+  };
+  EXPECT_LT(worst(0.999999 * hb.sigma_c, cone), 1.0);
+  EXPECT_GE(worst(1.000001 * hb.sigma_c, cone), 1.0);
+  EXPECT_LT(worst(1.5 * hb.sigma_c, 0.0), 1.0);    // strict bond planes: far above
+}
+
+// The gauge bounds the failure ratio: a bond of stress (sigma_i + sigma_j)/2 that fails
+// with factor lambda has (g_i + g_j)/2 >= lambda; a state on the criterion has gauge 1.
+TEST(BondFailure, GaugeBoundsBondFailure)
+{
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
+  int failed = 0;
+  for (double a : {0.5, 0.6}) {
+    for (int dim : {2, 3}) {
+      const gpd::HoekBrown hb = make_hb(100e6, 20.0, 0.8, a);
+      const double st = 0.7 * hb.tensile_limit();
+      for (int c = 0; c < 4000; ++c) {
+        const Mat3 si = rotated_stress(rng, 10e6 * u(rng), 80e6 * u(rng), 150e6 * u(rng), dim == 2);
+        const Mat3 sj = rotated_stress(rng, 10e6 * u(rng), 80e6 * u(rng), 150e6 * u(rng), dim == 2);
+        Vec3 n(u(rng), u(rng), dim == 3 ? u(rng) : 0.0);
+        n.normalize();
+        const double lambda = 0.5 + u01(rng);
+        const double gi = gpd::failure_gauge(hb, st, si, dim), gj = gpd::failure_gauge(hb, st, sj, dim);
+        const gpd::PlaneFailure pf = gpd::bond_failure(hb, st, lambda, 0.5 * (si + sj), n, 0.5 * M_PI, dim);
+        if (pf.ratio >= 1.0) {
+          ++failed;
+          EXPECT_GE(0.5 * (gi + gj), lambda * (1.0 - 1e-12));
+        }
+        // the gauge puts sigma / g on the criterion: ratio 1 with the full cone
+        if (std::isfinite(gi) && gi > 0.0)
+          EXPECT_NEAR(gpd::bond_failure(hb, st, 1.0, si / gi, n, 0.5 * M_PI, dim).ratio, 1.0, 1e-8);
+      }
+    }
+  }
+  EXPECT_GT(failed, 1000);    // the bound was exercised
 }

@@ -288,7 +288,9 @@ def effective_modulus():
 
 @pytest.mark.parametrize("sigma_t,args", [
     (1e6, "sigma_t 1e6"),     # override: a short run
-    (SIGMA_T, ""),            # the material's sigma_t (6.9 MPa, above s sigma_c / m_b = 6.25 MPa)
+    # the material's sigma_t (6.9 MPa) is above the Hoek-Brown tip s sigma_c / m_b = 6.25 MPa,
+    # where the envelope closes: the tip is the tension cut-off
+    (S_HB * SIGMA_C / M_B, ""),
 ])
 def test_uniaxial_tension_first_break_at_sigma_t(make_lmp, tmp_path, sigma_t, args):
     nsteps = 560
@@ -310,7 +312,7 @@ def test_uniaxial_tension_first_break_at_sigma_t(make_lmp, tmp_path, sigma_t, ar
           f"syy = {syy:.6g} Pa = {ratio:.5f} sigma_t (stress increment per step "
           f"{increment:.2e} sigma_t); {int(nt)} bonds in tension, {int(ns)} in shear")
     assert nt > 0 and ns == 0, "bonds must break in tension, not shear"
-    assert abs(ratio - 1.0) < 0.03
+    assert abs(ratio - 1.0) < 0.01
 
 
 def test_group_and_every(make_lmp, tmp_path):
@@ -378,21 +380,27 @@ def uniaxial_failure_stress(theta, sc, m, s, a):
     return hi
 
 
-def test_uniaxial_compression_breaks_in_shear_first(make_lmp, tmp_path):
+@pytest.mark.parametrize("cone", ["0", "auto"])
+def test_uniaxial_compression_breaks_in_shear_first(make_lmp, tmp_path, cone):
     """Uniaxial compression with sigma_c 5 MPa (granite m_b 32, s 1, a 0.5): the first
-    breaks are shear breaks, at the axial stress where the weakest bond direction of the
-    lattice reaches the Hoek-Brown envelope. With 2h = 3 dx the square lattice has bond
-    normals at 0, 26.6, 45, 63.4 and 90 deg from the load axis; the critical plane of
-    uniaxial compression is at 76.4 deg for m_b = 32, which no bond represents, so the
-    (2,1) bonds (63.4 deg) go first, at p = 1.561 sigma_c (computed here)."""
+    breaks are shear breaks. With 2h = 3 dx the square lattice has bond normals at 0, 26.6,
+    45, 63.4 and 90 deg from the load axis; the critical plane of uniaxial compression is at
+    76.4 deg for m_b = 32, which no bond represents.
+    * cone 0 (strict bond planes): the (2,1) bonds (63.4 deg) go first, at p = 1.561 sigma_c
+      (computed here from the envelope);
+    * cone auto (13.3 deg here, half the largest gap between bond directions): the bonds
+      whose cone holds the critical plane go first, at the principal criterion p = sigma_c."""
     sigma_c = 5e6
-    p_pred = min(uniaxial_failure_stress(math.atan2(bx, by), sigma_c, M_B, S_HB, A_HB)
-                 for bx, by in [(1, 2), (1, 1), (2, 1)])
+    if cone == "0":
+        p_pred = min(uniaxial_failure_stress(math.atan2(bx, by), sigma_c, M_B, S_HB, A_HB)
+                     for bx, by in [(1, 2), (1, 1), (2, 1)])
+    else:
+        p_pred = sigma_c
     nsteps = 900
     rate = -2.2 * sigma_c / effective_modulus() / (700 * time_step())
     out = tmp_path / "compression.txt"
     lmp = make_lmp()
-    lmp.commands_string(bar_input(rate, f"sigma_c {sigma_c!r}",
+    lmp.commands_string(bar_input(rate, f"sigma_c {sigma_c!r} cone {cone}",
                                   extra=f'fix pr all print 1 "${{st}} ${{sy}} ${{ft}} ${{fs}}" '
                                         f'file {out} screen no'))
     lmp.command(f"run {nsteps}")
@@ -403,12 +411,11 @@ def test_uniaxial_compression_breaks_in_shear_first(make_lmp, tmp_path):
     p_first = -h[k, 1]
     peak = -np.min(h[:, 1])
     kp = int(np.argmin(h[:, 1]))
-    print(f"compression: first break at step {int(h[k, 0])}, mean interior axial stress "
-          f"{p_first:.4g} Pa = {p_first / sigma_c:.4f} sigma_c (predicted for the (2,1) bonds "
+    print(f"compression (cone {cone}): first break at step {int(h[k, 0])}, mean interior axial "
+          f"stress {p_first:.4g} Pa = {p_first / sigma_c:.4f} sigma_c (predicted "
           f"{p_pred / sigma_c:.4f} sigma_c, ratio {p_first / p_pred:.5f}); {int(h[k, 3])} bonds in "
           f"shear, {int(h[k, 2])} in tension; largest axial stress of the run {peak:.4g} Pa = "
-          f"{peak / sigma_c:.4f} sigma_c at step {int(h[kp, 0])}"
-          f"{' (the last step: no peak yet)' if kp == len(h) - 1 else ''}; at the end "
+          f"{peak / sigma_c:.4f} sigma_c at step {int(h[kp, 0])}; at the end "
           f"{int(h[-1, 3])} shear / {int(h[-1, 2])} tension breaks")
     assert h[k, 3] > 0 and h[k, 2] == 0, "in compression bonds must break in shear first"
     assert abs(p_first / p_pred - 1.0) < 0.01

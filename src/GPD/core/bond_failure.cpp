@@ -1,5 +1,10 @@
 #include "bond_failure.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
 namespace gpd {
 
 namespace {
@@ -39,6 +44,175 @@ bool segment_crosses_rectangle_3d(const double P[3], const double Q[3], const do
   const double det = uu * vv - uv * uv;
   const double s = (xu * vv - xv * uv) / det, w = (xv * uu - xu * uv) / det;
   return s >= 0.0 && s <= 1.0 && w >= 0.0 && w <= 1.0;
+}
+
+
+PlaneFailure plane_failure(const HoekBrown &hb, double sigma_t, double lambda, const PlaneTraction &tr)
+{
+  const double sn = tr.sigma_n / lambda, tau = tr.tau / lambda;
+  const double xi_t = sn / sigma_t;
+  double xi_s = 0.0;
+  if (sn < hb.tensile_limit() && tau > 0.0) xi_s = tau / hb.shear_strength(-sn);
+  PlaneFailure out;
+  if (xi_t >= 1.0 || (xi_t >= xi_s && xi_t > 0.0)) {
+    out.ratio = xi_t;
+    out.mode = Onset::Tension;
+  } else if (xi_s > 0.0) {
+    out.ratio = xi_s;
+    out.mode = Onset::Shear;
+  }
+  return out;
+}
+
+namespace {
+
+// the unit normal within `cone` of n (same plane: the sign of c does not matter) nearest to c
+Vec3 nearest_in_cone(const Vec3 &n, Vec3 c, double cone)
+{
+  double cg = n.dot(c);
+  if (cg < 0.0) {
+    c = -c;
+    cg = -cg;
+  }
+  if (cg >= std::cos(cone)) return c;
+  Vec3 u = c - cg * n;
+  const double un = u.norm();
+  if (un == 0.0) return n;
+  return std::cos(cone) * n + std::sin(cone) * (u / un);
+}
+
+}    // namespace
+
+PlaneFailure bond_failure(const HoekBrown &hb, double sigma_t, double lambda, const Mat3 &sigma, const Vec3 &n,
+                          double cone, int dim)
+{
+  PlaneFailure best = plane_failure(hb, sigma_t, lambda, plane_traction(sigma, n));
+  if (cone <= 0.0) return best;
+
+  // principal directions (in-plane in 2D): e_max most tensile, e_min most compressive
+  Vec3 e_max = Vec3::Zero(), e_min = Vec3::Zero();
+  double s_max;
+  if (dim == 2) {
+    const Eigen::Matrix2d s2 = sigma.topLeftCorner<2, 2>();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(s2);
+    e_min.head<2>() = es.eigenvectors().col(0);
+    e_max.head<2>() = es.eigenvectors().col(1);
+    s_max = es.eigenvalues()(1);
+  } else {
+    Eigen::SelfAdjointEigenSolver<Mat3> es;
+    es.computeDirect(sigma);
+    e_min = es.eigenvectors().col(0);
+    e_max = es.eigenvectors().col(2);
+    s_max = es.eigenvalues()(2);
+  }
+  Vec3 cand[3];
+  int ncand = 0;
+  cand[ncand++] = e_max;
+  // critical planes at the present minor principal stress s3' = -s_max / lambda (eq. 22c)
+  const double base = hb.m_b * (-s_max / lambda) / hb.sigma_c + hb.s;
+  if (base > 0.0) {
+    const double k = 1.0 + hb.a * hb.m_b * std::pow(base, hb.a - 1.0);
+    const double alpha = std::atan(std::sqrt(k));
+    cand[ncand++] = std::cos(alpha) * e_min + std::sin(alpha) * e_max;
+    cand[ncand++] = std::cos(alpha) * e_min - std::sin(alpha) * e_max;
+  }
+  for (int c = 0; c < ncand; ++c) {
+    const Vec3 m = nearest_in_cone(n, cand[c], cone);
+    const PlaneFailure pf = plane_failure(hb, sigma_t, lambda, plane_traction(sigma, m));
+    if (pf.ratio > best.ratio) best = pf;
+  }
+  return best;
+}
+
+double plane_covering_angle(const double *dirs, int ndir, int dim)
+{
+  const double half_pi = 0.5 * M_PI;
+  if (ndir <= 0) return half_pi;
+  if (dim == 2) {
+    std::vector<double> ang;
+    ang.reserve(ndir);
+    for (int k = 0; k < ndir; ++k) {
+      const double x = dirs[3 * k], y = dirs[3 * k + 1];
+      if (x == 0.0 && y == 0.0) continue;
+      double t = std::atan2(y, x);
+      if (t < 0.0) t += M_PI;
+      if (t >= M_PI) t -= M_PI;
+      ang.push_back(t);
+    }
+    if (ang.empty()) return half_pi;
+    std::sort(ang.begin(), ang.end());
+    double gap = ang.front() + M_PI - ang.back();
+    for (size_t k = 1; k < ang.size(); ++k) gap = std::max(gap, ang[k] - ang[k - 1]);
+    return 0.5 * gap;
+  }
+  std::vector<Vec3> unit;
+  unit.reserve(ndir);
+  for (int k = 0; k < ndir; ++k) {
+    const Vec3 d(dirs[3 * k], dirs[3 * k + 1], dirs[3 * k + 2]);
+    const double r = d.norm();
+    if (r > 0.0) unit.push_back(d / r);
+  }
+  if (unit.empty()) return half_pi;
+  constexpr int ntest = 2000;
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  double worst = 0.0;    // largest over test normals of the smallest angle to a direction
+  for (int t = 0; t < ntest; ++t) {
+    const double z = (t + 0.5) / ntest;    // upper half sphere
+    const double rho = std::sqrt(1.0 - z * z);
+    const Vec3 m(rho * std::cos(golden * t), rho * std::sin(golden * t), z);
+    double best = 0.0;
+    for (const Vec3 &u : unit) best = std::max(best, std::fabs(m.dot(u)));
+    worst = std::max(worst, std::acos(std::min(1.0, best)));
+  }
+  return worst;
+}
+
+double failure_gauge(const HoekBrown &hb, double sigma_t, const Mat3 &sigma, int dim)
+{
+  if (!(hb.s > 0.0)) return std::numeric_limits<double>::infinity();
+  double s_max, s_min;
+  if (dim == 2) {
+    const double c = 0.5 * (sigma(0, 0) + sigma(1, 1));
+    const double r = std::hypot(0.5 * (sigma(0, 0) - sigma(1, 1)), sigma(0, 1));
+    s_max = c + r;
+    s_min = c - r;
+  } else {
+    Eigen::SelfAdjointEigenSolver<Mat3> es;
+    es.computeDirect(sigma, Eigen::EigenvaluesOnly);
+    s_min = es.eigenvalues()(0);
+    s_max = es.eigenvalues()(2);
+  }
+  double gauge = s_max > 0.0 ? s_max / sigma_t : 0.0;    // tension cut-off
+  const double s1 = -s_min, s3 = -s_max;                 // compression positive
+  const double diff = s1 - s3;
+  if (diff <= 0.0 && s3 >= 0.0) return gauge;             // inside for every t
+  // Hoek-Brown: sigma / t on the envelope, diff / t = sigma_c (m_b s3 / (t sigma_c) + s)^a.
+  // q(t) = diff / t - sigma_c (...)^a is positive (outside) for small t and negative for
+  // large t; the root is the gauge of the envelope (a closed form for a = 1/2).
+  const double sc = hb.sigma_c, m = hb.m_b;
+  double t_hb;
+  if (hb.a == 0.5) {
+    const double A = hb.s * sc * sc, B = m * sc * s3, C = -diff * diff;
+    t_hb = (-B + std::sqrt(B * B - 4.0 * A * C)) / (2.0 * A);
+  } else {
+    auto outside = [&](double t) {
+      const double base = m * s3 / (t * sc) + hb.s;
+      return base <= 0.0 || diff / t > sc * std::pow(base, hb.a);
+    };
+    double lo = 0.0, hi = 1.0;
+    while (outside(hi)) hi *= 2.0;
+    for (int it = 0; it < 100 && hi - lo > 1e-15 * hi; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      if (outside(mid))
+        lo = mid;
+      else
+        hi = mid;
+    }
+    t_hb = hi;
+  }
+  // beyond the tip (base <= 0) the state is outside too: the tip scaling bounds the gauge
+  if (s3 < 0.0) t_hb = std::max(t_hb, -s3 / hb.tensile_limit());
+  return std::max(gauge, t_hb);
 }
 
 }    // namespace gpd

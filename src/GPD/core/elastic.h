@@ -24,19 +24,43 @@ ElasticConstants elastic_constants(const Material &m, int dim, PlaneMode mode);
 // P-wave speed of the in-plane law: sqrt((lambda + 2 mu) / rho), theory eq. (15).
 double p_wave_speed(const Material &m, int dim, PlaneMode mode);
 
-// First Piola-Kirchhoff stress and strain-energy density per reference volume.
+// Second Piola-Kirchhoff stress (D x D) and strain-energy density per reference volume of
+// the damaged law (theory eqs. 10a-10b): the volumetric-deviatoric split of the Green strain,
+// E = (tr E / n) I + E_dev, with the tensile volumetric part and the deviatoric part scaled
+// by the stiffness factor g = 1 - D and the compressive volumetric part kept, so damaged rock
+// still resists closing:
+//   W = g (K <tr E>+^2 / 2 + mu |E_dev|^2) + K <tr E>-^2 / 2,   K = lambda + 2 mu / n,
+// n = 3 (3D, plane strain: E33 = 0 belongs to the 3D trace and deviator), n = 2 (plane stress,
+// whose in-plane law is 2D with lambda*). For g = 1 this is the St Venant-Kirchhoff law.
+// s33 returns the out-of-plane S33 of plane strain (0 otherwise).
 template <int D>
-inline void svk_piola(const Mat<D> &F, const ElasticConstants &c, Mat<D> &P, double &energy_density)
+inline void svk_second_piola(const Mat<D> &E, const ElasticConstants &c, double g, Mat<D> &S, double &energy_density,
+                             double &s33)
+{
+  const double n = (D == 2 && c.mode == PlaneMode::Stress) ? 2.0 : 3.0;
+  const double bulk = c.lambda + 2.0 * c.mu / n;
+  const double trE = E.trace();
+  const double dev_sq = E.squaredNorm() - trE * trE / n;    // |E_dev|^2, E33 = 0 included
+  const double tr_pos = trE > 0.0 ? trE : 0.0, tr_neg = trE - tr_pos;
+  const double p = bulk * (g * tr_pos + tr_neg);               // volumetric stress
+  S = (p - g * 2.0 * c.mu * trE / n) * Mat<D>::Identity() + g * 2.0 * c.mu * E;
+  energy_density = 0.5 * bulk * (g * tr_pos * tr_pos + tr_neg * tr_neg) + g * c.mu * dev_sq;
+  s33 = (D == 2 && c.mode == PlaneMode::Strain) ? p - g * 2.0 * c.mu * trE / n : 0.0;
+}
+
+// First Piola-Kirchhoff stress P = F S and strain-energy density (eqs. 7-10; g as above).
+template <int D>
+inline void svk_piola(const Mat<D> &F, const ElasticConstants &c, Mat<D> &P, double &energy_density, double g = 1.0)
 {
   const Mat<D> E = 0.5 * (F.transpose() * F - Mat<D>::Identity());
-  const double trE = E.trace();
-  const Mat<D> S = c.lambda * trE * Mat<D>::Identity() + 2.0 * c.mu * E;
+  Mat<D> S;
+  double s33;
+  svk_second_piola<D>(E, c, g, S, energy_density, s33);
   P = F * S;
-  energy_density = 0.5 * c.lambda * trE * trE + c.mu * E.squaredNorm();
 }
 
 // Full 3x3 Cauchy stress of a particle with deformation gradient F (D x D).
-template <int D> Mat3 svk_cauchy(const Mat<D> &F, const ElasticConstants &c);
+template <int D> Mat3 svk_cauchy(const Mat<D> &F, const ElasticConstants &c, double g = 1.0);
 
 }    // namespace gpd
 
