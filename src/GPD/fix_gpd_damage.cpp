@@ -381,7 +381,7 @@ void FixGPDDamage::evaluate()
 {
   grow_work();
   const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; i++) pair->cauchy_stress(i, sigma[i], true);    // effective stress
+  for (int i = 0; i < nlocal; i++) pair->cauchy_stress(i, sigma[i]);    // damaged stress (theory §3.3)
   comm->forward_comm(this);
   // gauges of the elastic domain (eq. 22e): bonds between particles well inside it are skipped
   const int nall = nlocal + atom->nghost;

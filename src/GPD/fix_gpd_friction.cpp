@@ -72,6 +72,21 @@ FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
         for (int b = jlo; b <= jhi; b++) body_pair[a * (ntypes + 1) + b] = body_pair[b * (ntypes + 1) + a] = 1;
       use_bodies = true;
       iarg += 3;
+    } else if (key == "types") {
+      if (iarg + 4 >= narg) error->all(FLERR, "fix gpd/friction: types needs I J mu_k mu_s");
+      TypeCoeff tc;
+      utils::bounds(FLERR, arg[iarg + 1], 1, ntypes, tc.ilo, tc.ihi, error);
+      utils::bounds(FLERR, arg[iarg + 2], 1, ntypes, tc.jlo, tc.jhi, error);
+      tc.mu_k = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
+      tc.mu_s = utils::numeric(FLERR, arg[iarg + 4], false, lmp);
+      if (!(tc.mu_k >= 0.0))
+        error->all(FLERR, "fix gpd/friction: types {} {}: mu_k must be >= 0 (got {})", arg[iarg + 1], arg[iarg + 2],
+                   arg[iarg + 3]);
+      if (!(tc.mu_s >= tc.mu_k))
+        error->all(FLERR, "fix gpd/friction: types {} {}: mu_s ({}) must be >= mu_k ({})", arg[iarg + 1],
+                   arg[iarg + 2], tc.mu_s, tc.mu_k);
+      type_coeffs.push_back(tc);
+      iarg += 5;
     } else if (key == "distance") {
       contact_distance = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(contact_distance > 0.0))
@@ -89,13 +104,22 @@ FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else {
       error->all(FLERR,
-                 "fix gpd/friction: unknown keyword '{}'; known: mu_s, weakening, bodies, distance, "
-                 "prescribed, overlap",
+                 "fix gpd/friction: unknown keyword '{}'; known: mu_s, weakening, bodies, types, "
+                 "distance, prescribed, overlap",
                  key);
     }
   }
   if (!(law.mu_s >= law.mu_k))
     error->all(FLERR, "fix gpd/friction: mu_s ({}) must be >= mu_k ({})", law.mu_s, law.mu_k);
+  // per type pair: the global law, with the coefficients of the last matching 'types'
+  laws.assign((size_t) (ntypes + 1) * (ntypes + 1), law);
+  for (const TypeCoeff &tc : type_coeffs)
+    for (int a = tc.ilo; a <= tc.ihi; a++)
+      for (int b = tc.jlo; b <= tc.jhi; b++)
+        for (const size_t k : {(size_t) a * (ntypes + 1) + b, (size_t) b * (ntypes + 1) + a}) {
+          laws[k].mu_k = tc.mu_k;
+          laws[k].mu_s = tc.mu_s;
+        }
 
   vector_flag = 1;
   size_vector = 3;
@@ -240,7 +264,8 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
     const double share = fixed_i ? ncontact[j] : fixed_j ? ncontact[i] : std::max(ncontact[i], ncontact[j]);
     const double mpair = fixed_i ? mass_of[j] : fixed_j ? mass_of[i] : mass_of[i] * mass_of[j] / (mass_of[i] + mass_of[j]);
     const double mred = mpair / std::max(share, 1.0);
-    const auto c = gpd::ideal_plastic_contact<D>(law, mred, dt, n, w, std::max(0.0, reach - r));
+    const gpd::FrictionLaw &lw = laws[(size_t) type[i] * (ntypes + 1) + type[j]];
+    const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, reach - r));
     if (c.mode == gpd::ContactMode::Open) return;
     for (int d = 0; d < D; d++) {
       if (!fixed_i) f[i][d] -= c.on_j[d];    // prescribed motion: the reaction is reported only

@@ -32,7 +32,13 @@ class FixGPDFriction : public Fix {
   double memory_usage() override;
 
  private:
-  gpd::FrictionLaw law;
+  struct TypeCoeff {
+    int ilo, ihi, jlo, jhi;
+    double mu_k, mu_s;
+  };
+  gpd::FrictionLaw law;                 // global coefficients, weakening and overlap rate
+  std::vector<TypeCoeff> type_coeffs;   // the 'types' keywords, in order
+  std::vector<gpd::FrictionLaw> laws;   // (ntypes+1)^2: the law of each type pair
   double contact_distance;    // for body pairs; <= 0 until init (default: lattice spacing)
   std::vector<int> body_pair;    // (ntypes+1)^2 flags, 1 for type pairs in contact as bodies
   bool use_bodies;

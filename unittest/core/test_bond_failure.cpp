@@ -466,3 +466,34 @@ TEST(BondFailure, GaugeBoundsBondFailure)
   }
   EXPECT_GT(failed, 1000);    // the bound was exercised
 }
+
+// Simple cubic lattice, support 3 dx: with the covering cone the first bond of a uniform
+// uniaxial (axisymmetric: the critical normals form a cone about the load axis) compression
+// fails at sigma_c.
+TEST(BondFailure, CubicLatticeWithCoveringConeFailsAtSigmaC)
+{
+  const gpd::HoekBrown hb = make_hb(200e6, 32.0, 1.0, 0.5);
+  std::vector<Vec3> dirs;
+  std::vector<double> flat;
+  for (int i = -2; i <= 2; ++i)
+    for (int j = -2; j <= 2; ++j)
+      for (int l = -2; l <= 2; ++l)
+        if ((i || j || l) && i * i + j * j + l * l < 9) {
+          dirs.emplace_back(i, j, l);
+          dirs.back().normalize();
+          for (int k = 0; k < 3; ++k) flat.push_back(dirs.back()[k]);
+        }
+  const double cone = gpd::plane_covering_angle(flat.data(), (int) dirs.size(), 3);
+  for (int axis = 0; axis < 3; ++axis) {
+    auto worst = [&](double p) {
+      Mat3 sig = Mat3::Zero();
+      sig(axis, axis) = -p;
+      double r = 0.0;
+      for (const Vec3 &n : dirs) r = std::max(r, gpd::bond_failure(hb, hb.tensile_limit(), 1.0, sig, n, cone, 3).ratio);
+      return r;
+    };
+    EXPECT_LT(worst(0.999999 * hb.sigma_c), 1.0);
+    EXPECT_GE(worst(1.000001 * hb.sigma_c), 1.0);
+  }
+  std::printf("[ BF ] simple cubic, support 3 dx: covering cone %.3f deg\n", cone * 180.0 / M_PI);
+}

@@ -423,3 +423,94 @@ TEST(Timestep, StableTimeStepFormula)
   EXPECT_NEAR(gpd::stable_time_step(0.5, 0.01, 4000.0, 1000.0), 1e-6, 1e-20);
   EXPECT_NEAR(gpd::stable_time_step(0.3, 2e-3, 4758.3098, 0.0), 0.3 * 2e-3 / 4758.3098, 1e-22);
 }
+
+// ---- damaged law (eqs. 10a-10c) ----------------------------------------------------
+
+namespace {
+
+template <int D> double damaged_energy(const Mat<D> &F, const ElasticConstants &c, double g)
+{
+  Mat<D> P;
+  double w;
+  gpd::svk_piola<D>(F, c, P, w, g);
+  return w;
+}
+
+template <int D> void check_damaged_piola_is_energy_gradient(const ElasticConstants &c, double g, double amp)
+{
+  std::mt19937 rng(31 + D);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Mat<D> F = random_near_identity<D>(rng, amp);
+    Mat<D> P;
+    double w;
+    gpd::svk_piola<D>(F, c, P, w, g);
+    const double hstep = 1e-7;
+    for (int a = 0; a < D; ++a)
+      for (int b = 0; b < D; ++b) {
+        Mat<D> Fp = F, Fm = F;
+        Fp(a, b) += hstep;
+        Fm(a, b) -= hstep;
+        const double num = (damaged_energy<D>(Fp, c, g) - damaged_energy<D>(Fm, c, g)) / (2 * hstep);
+        EXPECT_NEAR(P(a, b), num, 2e-6 * c.mu) << "D " << D << " g " << g;
+      }
+  }
+}
+
+}    // namespace
+
+TEST(DamagedLaw, UndamagedIsStVenantKirchhoff)
+{
+  std::mt19937 rng(5);
+  for (PlaneMode mode : {PlaneMode::Strain, PlaneMode::Stress}) {
+    const ElasticConstants c2 = gpd::elastic_constants(rock(), 2, mode);
+    for (int t = 0; t < 20; ++t) {
+      const Mat<2> F = random_near_identity<2>(rng, 0.05);
+      const Mat<2> E = 0.5 * (F.transpose() * F - Mat<2>::Identity());
+      Mat<2> P;
+      double w;
+      gpd::svk_piola<2>(F, c2, P, w, 1.0);
+      const Mat<2> S = c2.lambda * E.trace() * Mat<2>::Identity() + 2.0 * c2.mu * E;
+      EXPECT_LT((P - F * S).cwiseAbs().maxCoeff(), 1e-9 * c2.mu);
+      EXPECT_NEAR(w, 0.5 * c2.lambda * E.trace() * E.trace() + c2.mu * E.squaredNorm(), 1e-9 * c2.mu * 1e-4);
+    }
+  }
+}
+
+TEST(DamagedLaw, PiolaIsEnergyGradient)
+{
+  for (double g : {1.0, 0.4, 0.0}) {
+    check_damaged_piola_is_energy_gradient<3>(gpd::elastic_constants(rock(), 3, PlaneMode::Strain), g, 0.03);
+    check_damaged_piola_is_energy_gradient<2>(gpd::elastic_constants(rock(), 2, PlaneMode::Strain), g, 0.03);
+    check_damaged_piola_is_energy_gradient<2>(gpd::elastic_constants(rock(), 2, PlaneMode::Stress), g, 0.03);
+  }
+}
+
+// A fully damaged particle keeps its compressive bulk response and nothing else: pure
+// shear and tension carry no stress, hydrostatic compression the undamaged pressure; the
+// out-of-plane plane-strain stress follows the same split.
+TEST(DamagedLaw, CompressionKeptShearAndTensionLost)
+{
+  const Material m = rock();
+  const ElasticConstants c = gpd::elastic_constants(m, 3, PlaneMode::Strain);
+  const double e = 1e-4;
+  Mat3 shear = Mat3::Identity();
+  shear(0, 1) = e;
+  EXPECT_LT(gpd::svk_cauchy<3>(shear, c, 0.0).cwiseAbs().maxCoeff(), 1e-9 * c.mu * e);
+  EXPECT_NEAR(gpd::svk_cauchy<3>(shear, c, 0.5)(0, 1), 0.5 * gpd::svk_cauchy<3>(shear, c, 1.0)(0, 1), 1e-12 * c.mu);
+  const Mat3 stretch = (1.0 + e) * Mat3::Identity();
+  EXPECT_LT(gpd::svk_cauchy<3>(stretch, c, 0.0).cwiseAbs().maxCoeff(), 1e-9 * c.mu * e);
+  const Mat3 squeeze = (1.0 - e) * Mat3::Identity();
+  const Mat3 s0 = gpd::svk_cauchy<3>(squeeze, c, 0.0), s1 = gpd::svk_cauchy<3>(squeeze, c, 1.0);
+  EXPECT_LT((s0 - s1).cwiseAbs().maxCoeff(), 1e-12 * c.mu);
+  EXPECT_LT(s0(0, 0), 0.0);
+  // plane strain: in-plane biaxial compression, S33 = K tr E - 2 mu tr E / 3 at g = 1 (= lambda tr E)
+  const ElasticConstants c2 = gpd::elastic_constants(m, 2, PlaneMode::Strain);
+  const Mat<2> F2 = (1.0 - e) * Mat<2>::Identity();
+  const Mat3 p1 = gpd::svk_cauchy<2>(F2, c2, 1.0), p0 = gpd::svk_cauchy<2>(F2, c2, 0.0);
+  const double trE = ((1.0 - e) * (1.0 - e) - 1.0);
+  const double J = (1.0 - e) * (1.0 - e);
+  EXPECT_NEAR(p1(2, 2), c2.lambda3d * trE / J, 1e-9 * std::fabs(c2.lambda3d * trE));
+  const double K = c2.lambda + 2.0 * c2.mu / 3.0;
+  EXPECT_NEAR(p0(2, 2), K * trE / J, 1e-9 * std::fabs(K * trE));
+  EXPECT_NEAR(p0(0, 0), K * trE * (1.0 - e) * (1.0 - e) / J, 1e-9 * std::fabs(K * trE));
+}

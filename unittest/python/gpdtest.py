@@ -92,9 +92,12 @@ def subprocess_env():
     return env
 
 
-def run_lmp(input_file, cwd, nprocs=1, timeout=300):
-    """Run ``lmp -in input_file`` (or ``mpirun -np N lmp ...``) in cwd; return the result."""
+def run_lmp(input_file, cwd, nprocs=1, timeout=300, variables=None):
+    """Run ``lmp -in input_file`` (or ``mpirun -np N lmp ...``) in cwd, with ``-var name value``
+    for each item of ``variables``; return the result."""
     cmd = [str(BIN / "lmp"), "-in", str(input_file), "-log", "log.lammps", "-nocite"]
+    for name, value in (variables or {}).items():
+        cmd += ["-var", name, str(value)]
     if nprocs > 1:
         cmd = [str(BIN / "mpirun"), "-np", str(nprocs)] + cmd
     return subprocess.run(cmd, cwd=str(cwd), env=subprocess_env(), capture_output=True,

@@ -158,8 +158,79 @@ def test_mpi_same_slide(tmp_path):
     assert diff <= 1e-10 * DX
 
 
+GLOBAL_LOW = "mu_k 0.05 mu_s 0.05"   # the global law of the type-pair tests: far below MU_K, MU_S
+
+
+def type_pair_incline(theta_deg, types, steps):
+    return incline(theta_deg, block="19.5 20.5 3.5 4.5", steps=steps, extra=types).replace(
+        f"mu_k {MU_K} mu_s {MU_S}", GLOBAL_LOW)
+
+
+def test_type_pair_coefficients_slide(make_lmp):
+    """'types 1 2 mu_k mu_s' replaces the global coefficients for that pair: the particle
+    slides as with MU_K (the global 0.05 would give 2.3 times the distance)."""
+    steps = 40000
+    dx, _ = run(make_lmp, type_pair_incline(30.0, f"types 1 2 {MU_K} {MU_S} types 2 2 0.9 0.9", steps))
+    x = analytical(30.0, steps * DT)
+    print(f"types 1 2 {MU_K} {MU_S}, theta 30: x = {dx:.6e}, analytical {x:.6e}, error {dx / x - 1:+.3%}")
+    assert dx == pytest.approx(x, rel=1e-2)
+
+
+def test_type_pair_coefficients_hold(make_lmp):
+    """With mu_s = MU_S for the pair the particle stays at rest at 15 deg, where the global
+    0.05 would let it slide; a later 'types' with wildcards overrides an earlier one."""
+    dx, _ = run(make_lmp, type_pair_incline(15.0, f"types * * 0.01 0.01 types 1 2 {MU_K} {MU_S}", 20000))
+    assert abs(dx) < 1e-12 * DX
+    dx_low, _ = run(make_lmp, type_pair_incline(15.0, "", 20000))
+    assert dx_low > 1e-3 * DX, "the global coefficients must let it slide"
+
+
+def test_restart_during_sliding(make_lmp, tmp_path):
+    """A restart written while the block slides continues as the uninterrupted run: the
+    friction state (frictional work) is in the restart and the contact law has no other
+    history. Equal to round-off, not bitwise: the body contacts come from a neighbour list
+    whose order follows the atoms' order in memory, which read_restart changes, so the
+    contact forces on a particle are summed in another order (measured: positions equal,
+    velocities to 1e-18 m/s)."""
+    rst = tmp_path / "slide.restart"
+    text = incline(30.0, steps=3000).replace("run 3000\n", f"run 3000\nwrite_restart {rst}\nrun 3000\n")
+    lmp = make_lmp()
+    lmp.commands_string(text)
+    ref_x = gpdtest.atom_array(lmp, "x", 2)
+    ref_v = gpdtest.atom_array(lmp, "v", 2)
+    ref_w = lmp.extract_variable("w")
+    lmp2 = make_lmp()
+    lmp2.commands_string(f"""read_restart {rst}
+lattice sq {DX}
+pair_style gpd/bond 1.5e-3
+pair_coeff * * rock.gpd granite granite
+pair_coeff 1 2 none
+group base type 1
+group block type 2
+fix g block gravity {G} vector $(sin(30*PI/180)) $(-cos(30*PI/180)) 0
+fix nve all nve
+fix hold base setforce 0 0 0
+fix fr all gpd/friction mu_k {MU_K} mu_s {MU_S} bodies 1 2 prescribed base
+variable w equal f_fr[1]
+timestep {DT}
+run 3000
+""")
+    x = gpdtest.atom_array(lmp2, "x", 2)
+    v = gpdtest.atom_array(lmp2, "v", 2)
+    w = lmp2.extract_variable("w")
+    print(f"restart during sliding: max |dx| {abs(x - ref_x).max():.1e}, max |dv| {abs(v - ref_v).max():.1e}, "
+          f"work {w:.9e} vs {ref_w:.9e}")
+    assert abs(x - ref_x).max() <= 1e-12 * DX
+    assert abs(v - ref_v).max() <= 1e-12 * abs(ref_v).max()
+    assert w == pytest.approx(ref_w, rel=1e-12)
+    assert ref_w > 0.0, "the block must be sliding"
+
+
 @pytest.mark.parametrize("args, pattern", [
     ("mu_k -0.1", r"mu_k must be >= 0"),
+    ("mu_k 0.5 types 1 2 -0.1 0.2", r"types 1 2: mu_k must be >= 0"),
+    ("mu_k 0.5 types 1 2 0.4 0.3", r"types 1 2: mu_s \(0\.3\) must be >= mu_k \(0\.4\)"),
+    ("mu_k 0.5 types 1 2 0.4", r"types needs I J mu_k mu_s"),
     ("mu_k 0.5 mu_s 0.4", r"mu_s \(0\.4\) must be >= mu_k \(0\.5\)"),
     ("mu_k 0.5 bodies 1 2 distance 0", r"contact distance must be > 0"),
     ("mu_k 0.5 bodies 1 1", r"bodies 1 1 are bonded to each other; add 'pair_coeff 1 1 none'"),

@@ -105,16 +105,30 @@ PlaneFailure bond_failure(const HoekBrown &hb, double sigma_t, double lambda, co
     e_max = es.eigenvectors().col(2);
     s_max = es.eigenvalues()(2);
   }
-  Vec3 cand[3];
+  // In 3D the critical normals lie in the plane of e_min and e_max; when the two larger
+  // principal stresses are (nearly) equal that plane is not unique, so the critical planes
+  // are also taken in the plane of e_min and the projection of n normal to e_min.
+  Vec3 axes[2] = {e_max, e_max};
+  int naxes = 1;
+  if (dim == 3) {
+    Vec3 p = n - n.dot(e_min) * e_min;
+    const double pn = p.norm();
+    if (pn > 1e-12) {
+      axes[naxes++] = p / pn;
+    }
+  }
+  Vec3 cand[6];
   int ncand = 0;
-  cand[ncand++] = e_max;
   // critical planes at the present minor principal stress s3' = -s_max / lambda (eq. 22c)
   const double base = hb.m_b * (-s_max / lambda) / hb.sigma_c + hb.s;
-  if (base > 0.0) {
-    const double k = 1.0 + hb.a * hb.m_b * std::pow(base, hb.a - 1.0);
-    const double alpha = std::atan(std::sqrt(k));
-    cand[ncand++] = std::cos(alpha) * e_min + std::sin(alpha) * e_max;
-    cand[ncand++] = std::cos(alpha) * e_min - std::sin(alpha) * e_max;
+  const double k = base > 0.0 ? 1.0 + hb.a * hb.m_b * std::pow(base, hb.a - 1.0) : 0.0;
+  const double alpha = std::atan(std::sqrt(k));
+  for (int q = 0; q < naxes; ++q) {
+    cand[ncand++] = axes[q];
+    if (base > 0.0) {
+      cand[ncand++] = std::cos(alpha) * e_min + std::sin(alpha) * axes[q];
+      cand[ncand++] = std::cos(alpha) * e_min - std::sin(alpha) * axes[q];
+    }
   }
   for (int c = 0; c < ncand; ++c) {
     const Vec3 m = nearest_in_cone(n, cand[c], cone);

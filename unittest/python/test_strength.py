@@ -1,0 +1,83 @@
+"""Strength of granite specimens from fix gpd/damage against the Hoek-Brown criterion the
+material file gives (sigma_c 200 MPa, m_b 32, s 1, a 0.5; tension cut-off at the tip
+s sigma_c / m_b = 6.25 MPa). Small versions of the validation runs of bench/strength,
+run from the examples' own inputs (examples/compression, examples/brazilian):
+
+* uniaxial compression, plane strain, 20 x 40 mm at dx 1 mm: peak within 5 % of sigma_c,
+  and the specimen loses its strength after the peak (brittle failure);
+* biaxial compression at sigma_3 = 0.1 sigma_c: peak sigma_1 within 7 % of the Hoek-Brown
+  value sigma_3 + sigma_c sqrt(m_b sigma_3 / sigma_c + s);
+* Brazilian disc, D = 40 mm at dx 1 mm: 2P/(pi D t) within 10 % of sigma_t, and the first
+  damage close to the loaded diameter, away from the loading arcs.
+
+Runtime about 20 s.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+import gpdtest
+
+SIGMA_C, M_B, S_HB = 200e6, 32.0, 1.0
+SIGMA_T = S_HB * SIGMA_C / M_B
+EXAMPLES = gpdtest.REPO / "examples"
+
+
+def run_example(case, tmp_path, **variables):
+    variables.setdefault("tag", "run")
+    res = gpdtest.run_lmp(EXAMPLES / case / f"in.{case}", tmp_path, variables=variables, timeout=600)
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    return np.loadtxt(tmp_path / f"{variables['tag']}.txt")
+
+
+def hb_sigma1(s3):
+    return s3 + SIGMA_C * math.sqrt(M_B * s3 / SIGMA_C + S_HB)
+
+
+def test_uniaxial_compression_peak(tmp_path):
+    h = run_example("compression", tmp_path, dx=1e-3, strain_end=0.0032)
+    k = int(np.argmax(h[:, 2]))
+    peak = h[k, 2]
+    print(f"UCS 2D dx 1 mm: peak {peak / 1e6:.2f} MPa = {peak / SIGMA_C:.4f} sigma_c at strain "
+          f"{h[k, 1]:.5f}; final stress {h[-1, 2] / 1e6:.1f} MPa; breaks {h[-1, 3]:.0f} tension, "
+          f"{h[-1, 4]:.0f} shear")
+    assert abs(peak / SIGMA_C - 1.0) < 0.05
+    assert h[-1, 2] < 0.3 * peak, "the specimen must lose its strength after the peak"
+    assert h[k, 1] < h[-1, 1] - 2e-4, "the peak must not be the end of the run"
+
+
+def test_biaxial_compression_peak(tmp_path):
+    s3 = 0.1 * SIGMA_C
+    s1 = hb_sigma1(s3)
+    h = run_example("compression", tmp_path, dx=1e-3, conf=s3, nramp=1500, strain_end=1.25 * s1 / 69e9)
+    peak = h[:, 2].max()
+    print(f"biaxial 2D dx 1 mm, sigma_3 {s3 / 1e6:g} MPa: peak {peak / 1e6:.1f} MPa, Hoek-Brown "
+          f"{s1 / 1e6:.1f} MPa, ratio {peak / s1:.4f}")
+    assert abs(peak / s1 - 1.0) < 0.07
+
+
+def test_brazilian_disc(tmp_path):
+    h = run_example("brazilian", tmp_path, dx=1e-3, nsteps=9000, nramp=2000, dumpevery=100)
+    peak = h[:, 2].max()
+    from lammps_gpd.dump import read_dump
+    snaps = read_dump(tmp_path / "run.dump")
+    c0 = snaps[0][2]
+    xc, yc = c0["x"].mean(), c0["y"].mean()
+    R = 0.02
+    first = None
+    for step, _, c in snaps:
+        d = c["f_dmg"] > 0
+        if d.any():
+            first = (step, np.hypot(c["x"][d] - xc, c["y"][d] - yc) / R, np.abs(c["x"][d] - xc) / R)
+            break
+    assert first is not None, "the disc did not crack"
+    step, r, ax = first
+    print(f"Brazilian D 40 mm dx 1 mm: peak 2P/(pi D t) {peak / 1e6:.3f} MPa = {peak / SIGMA_T:.4f} "
+          f"sigma_t; first damage at step {step}: {len(r)} particles, r/R {r.min():.2f}..{r.max():.2f}, "
+          f"|x|/R <= {ax.max():.3f}")
+    assert abs(peak / SIGMA_T - 1.0) < 0.10
+    assert r.min() < 0.2, "damage must start near the centre"
+    assert ax.max() < 0.2, "along the loaded diameter"
+    assert r.max() < 0.9, "not under the loading arcs"
