@@ -32,7 +32,7 @@ using namespace FixConst;
 
 FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), weibull(false), weibull_m(0.0), weibull_seed(0), sigma_t_override(-1.0),
-    force_a(false), cone_auto(true), cone(0.0),
+    force_a(false), cone_auto(true), cone(0.0), smooth(true),
     flaws_applied(false), pair(nullptr), bonds(nullptr), nmax(0), sigma(nullptr),
     damage(nullptr), ndamage(0)
 {
@@ -56,6 +56,10 @@ FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
       need(1, "a value");
       if (strcmp(arg[iarg + 1], "brittle") != 0)
         error->all(FLERR, "fix gpd/damage: unknown law '{}'; available: brittle", arg[iarg + 1]);
+      iarg += 2;
+    } else if (key == "smooth") {
+      need(1, "yes or no");
+      smooth = utils::logical(FLERR, arg[iarg + 1], false, lmp) == 1;
       iarg += 2;
     } else if (key == "cone") {
       need(1, "an angle in degrees or auto");
@@ -123,7 +127,7 @@ FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else {
       error->all(FLERR,
-                 "fix gpd/damage: unknown keyword '{}'; known: every, law, cone, weibull, "
+                 "fix gpd/damage: unknown keyword '{}'; known: every, law, cone, smooth, weibull, "
                  "flaw, sigma_t, sigma_c, m_b, s, a, force_a",
                  key);
     }
@@ -383,6 +387,30 @@ void FixGPDDamage::evaluate()
   const int nlocal = atom->nlocal;
   for (int i = 0; i < nlocal; i++) pair->cauchy_stress(i, sigma[i]);    // damaged stress (theory §3.3)
   comm->forward_comm(this);
+  if (smooth) {
+    // kernel average over the intact support (eq. 21a): exact for a uniform stress, not
+    // taken across cracks, and it removes the particle-scale noise of a broken support
+    smoothed.resize((size_t) 6 * nlocal);
+    const double w0 = pair->kernel_value(0.0);
+    for (int i = 0; i < nlocal; i++) {
+      double acc[6], wsum = w0 * pair->kernel_measure(i);
+      for (int c = 0; c < 6; c++) acc[c] = wsum * sigma[i][c];
+      for (int k = 0; k < bonds->npartner[i]; k++) {
+        if (bonds->omega[i][k] == 0.0) continue;
+        const int j = pair->partner_index(i, k);
+        if (j < 0 || !pair->has_material(atom->type[j])) continue;
+        const double *X = &bonds->ref[i][3 * k];
+        const double w = pair->kernel_value(std::sqrt(X[0] * X[0] + X[1] * X[1] + X[2] * X[2])) *
+            pair->kernel_measure(j);
+        for (int c = 0; c < 6; c++) acc[c] += w * sigma[j][c];
+        wsum += w;
+      }
+      for (int c = 0; c < 6; c++) smoothed[(size_t) 6 * i + c] = acc[c] / wsum;
+    }
+    for (int i = 0; i < nlocal; i++)
+      for (int c = 0; c < 6; c++) sigma[i][c] = smoothed[(size_t) 6 * i + c];
+    comm->forward_comm(this);
+  }
   // gauges of the elastic domain (eq. 22e): bonds between particles well inside it are skipped
   const int nall = nlocal + atom->nghost;
   gauge.resize(nall);

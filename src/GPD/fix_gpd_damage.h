@@ -56,6 +56,8 @@ class FixGPDDamage : public Fix {
   bool force_a;
   bool cone_auto;
   double cone;           // half-angle of the planes a bond stands for, radians (eq. 22b)
+  bool smooth;           // judge bonds by the kernel-averaged stress (eq. 21a)
+  std::vector<double> smoothed;    // work array, 6 per local atom
   bool flaws_applied;
 
   std::vector<Strength> strength;    // per material of the pair

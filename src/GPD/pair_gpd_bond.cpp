@@ -707,13 +707,13 @@ void PairGPDBond::deformation_gradient(int i, double F[9]) const
     for (int b = 0; b < D; b++) F[3 * a + b] = defgrad[i][D * a + b];
 }
 
-void PairGPDBond::cauchy_stress(int i, double sigma[6], bool effective) const
+void PairGPDBond::cauchy_stress(int i, double sigma[6]) const
 {
   for (int c = 0; c < 6; c++) sigma[c] = 0.0;
   const int D = domain->dimension;
   if (defgrad[i][D * D] != 0.0) return;    // fragment or not a GPD particle
   const auto &c = elastic[material_index[atom->type[i]]];
-  const double g = effective ? 1.0 : bonds->stiffness[i];
+  const double g = bonds->stiffness[i];
   gpd::Mat3 s;
   if (D == 2)
     s = gpd::svk_cauchy<2>(load<2>(defgrad[i]), c, g);

@@ -55,9 +55,9 @@ class PairGPDBond : public Pair {
   // per-atom state of the last force evaluation (local atoms)
   bool state_valid() const { return state_ready; }
   void deformation_gradient(int i, double F[9]) const;    // row-major 3x3
-  // xx yy zz xy xz yz; effective: of the undamaged material (what damage is judged by)
-  void cauchy_stress(int i, double sigma[6], bool effective = false) const;
+  void cauchy_stress(int i, double sigma[6]) const;    // xx yy zz xy xz yz, damaged law (eq. 10a)
   double reference_volume(int i) const;
+  double kernel_measure(int i) const { return particle_volume(i); }    // V_i of the kernel sums
   int intact_bonds(int i) const;
   bool is_fragment(int i) const;
   double stable_timestep() const { return dt_stable; }
