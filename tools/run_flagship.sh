@@ -3,11 +3,11 @@
 # Change the variables below when the flagship example changes.
 set -euo pipefail
 
-EXAMPLE_DIR="examples/elastic_wave"   # relative to the repo root
-INPUT="in.elastic_wave"
-LOGFILE="log.elastic_wave"
+EXAMPLE_DIR="examples/frictional_flaw"   # relative to the repo root
+INPUT="in.frictional_flaw"
+LOGFILE="log.frictional_flaw"
 PLOT="plot.py"
-NP="${GPD_NP:-1}"                     # MPI ranks (GPD_NP=2 tools/run_flagship.sh)
+NP="${GPD_NP:-2}"                     # MPI ranks (GPD_NP=1 tools/run_flagship.sh for serial)
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"

@@ -23,6 +23,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 REPO = HERE.parents[1]
 LMP = pathlib.Path(sys.executable).parent / "lmp"
 FIG = REPO / "doc" / "figures"
+sys.path.insert(0, str(REPO / "python"))
 
 SIGMA_C, M_B, S, A = 200e6, 32.0, 1.0, 0.5
 E, NU = 69e9, 0.26
@@ -149,7 +150,8 @@ def first_damage(dump, dx):
 
 @case
 def flawed_2d():
-    """Uniaxial compression of specimens with one and with two stepped open flaws (dx 0.25 mm)."""
+    """Uniaxial compression of specimens with one and with two stepped flaws (dx 0.5 mm); the
+    flaw faces and cracks carry frictionless contact (fix gpd/friction mu_k 0)."""
     # 20 x 40 mm; flaws 6 mm long at 45 degrees to the load axis
     L, ang = 6e-3, math.radians(45.0)
     dxf, dyf = 0.5 * L * math.sin(ang), 0.5 * L * math.cos(ang)
@@ -157,19 +159,26 @@ def flawed_2d():
     def seg(cx, cy):
         return f"flaw {cx - dxf:.6g} {cy - dyf:.6g} {cx + dxf:.6g} {cy + dyf:.6g}"
 
+    # two stepped flaws: the same orientation, centres 8 mm apart along the load axis
     jobs = [("flaw_one", seg(0.01, 0.02)),
-            ("flaw_two", seg(0.0075, 0.0165) + " " + seg(0.0125, 0.0235))]
+            ("flaw_two", seg(0.01, 0.016) + " " + seg(0.01, 0.024))]
     out = {}
     with ThreadPoolExecutor(ARGS.jobs) as ex:
-        futs = {tag: ex.submit(run, "compression", tag, dx=2.5e-4, rate=20.0, strain_end=0.0032, flaws=f,
-                               dumpevery=1000) for tag, f in jobs}
+        futs = {tag: ex.submit(run, "compression", tag, dx=5e-4, rate=20.0, strain_end=0.0024, flaws=f,
+                               mu=0.0, dargs="smooth yes", dumpevery=250) for tag, f in jobs}
         for tag, f in jobs:
             h = futs[tag].result()
             p, e = peak(h)
             out[tag] = dict(flaws=f, peak=p, ratio=p / SIGMA_C, curve=h[:, 1:3].tolist())
-            plot_damage(REPO / "examples" / "compression" / f"{tag}_final.dump", FIG / f"{tag}.png",
-                        f"{'one flaw' if tag == 'flaw_one' else 'two stepped flaws'}: damage at the end", frame=-1,
-                        flaws=f)
+            # the last snapshot before the peak: wing cracks (and coalescence) before the collapse
+            kpk = int(np.argmax(h[:, 2]))
+            snaps = __import__("lammps_gpd.dump", fromlist=["read_dump"]).read_dump(
+                REPO / "examples" / "compression" / f"{tag}.dump")
+            frame = max(k for k, sn in enumerate(snaps) if sn[0] <= h[kpk, 0])
+            plot_damage(REPO / "examples" / "compression" / f"{tag}.dump", FIG / f"{tag}.png",
+                        f"{'one flaw' if tag == 'flaw_one' else 'two stepped flaws'}: damage at step "
+                        f"{int(snaps[frame][0])}, before the peak", frame=frame, flaws=f)
+            out[tag]["plotted_step"] = int(snaps[frame][0])
     return out
 
 
@@ -177,13 +186,12 @@ def plot_damage(dump, png, title, frame=-1, flaws=None):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    sys.path.insert(0, str(REPO / "python"))
     from lammps_gpd.dump import read_dump
     step, _, c = read_dump(dump)[frame]
     FIG.mkdir(parents=True, exist_ok=True)
     w = c["x"].max() - c["x"].min()
     h = c["y"].max() - c["y"].min()
-    fig, ax = plt.subplots(figsize=(3.2 * max(w / h, 0.5) + 1.0, 3.6))
+    fig, ax = plt.subplots(figsize=(4.4 * max(w / h, 0.5) + 1.6, 4.4))
     sc = ax.scatter(c["x"] * 1e3, c["y"] * 1e3, c=c["f_dmg"], s=2.0, cmap="inferno_r", vmin=0.0, vmax=0.6,
                     marker="s", linewidths=0)
     if flaws:
@@ -279,10 +287,10 @@ def write_report(results):
             lines.append(f"| {tag} | {r['peak'] / 1e6:.3f} | {r['ratio_sigma_t']:.4f} | {r['ratio_hb']:.4f} | "
                          f"{f.get('r_min', float('nan')):.2f}, {f.get('r_mean', float('nan')):.2f}, "
                          f"{f.get('r_max', float('nan')):.2f}; {f.get('x_max', float('nan')):.3f} |")
-            lines.append("")
+        lines.append("")
         lines += ["![](../../doc/figures/braz_dx0.5.png)", ""]
     if "flawed_2d" in results:
-        lines += ["## Flawed specimens (plane strain, dx 0.25 mm, 6 mm open flaws at 45 deg)", "",
+        lines += ["## Flawed specimens (plane strain, dx 0.5 mm, 6 mm flaws at 45 deg, frictionless contact)", "",
                   "| run | peak (MPa) | peak / sigma_c |", "|---|---|---|"]
         fig, ax = plt.subplots(figsize=(5, 3.5))
         for tag, r in results["flawed_2d"].items():

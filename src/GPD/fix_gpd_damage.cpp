@@ -32,7 +32,7 @@ using namespace FixConst;
 
 FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), weibull(false), weibull_m(0.0), weibull_seed(0), sigma_t_override(-1.0),
-    force_a(false), cone_auto(true), cone(0.0), smooth(true),
+    force_a(false), cone_auto(true), cone(0.0), smooth(false),
     flaws_applied(false), pair(nullptr), bonds(nullptr), nmax(0), sigma(nullptr),
     damage(nullptr), ndamage(0)
 {

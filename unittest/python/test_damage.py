@@ -380,7 +380,7 @@ def uniaxial_failure_stress(theta, sc, m, s, a):
     return hi
 
 
-@pytest.mark.parametrize("cone", ["0", "auto"])
+@pytest.mark.parametrize("cone", ["0", "auto", "auto smooth yes"])
 def test_uniaxial_compression_breaks_in_shear_first(make_lmp, tmp_path, cone):
     """Uniaxial compression with sigma_c 5 MPa (granite m_b 32, s 1, a 0.5): the first
     breaks are shear breaks. With 2h = 3 dx the square lattice has bond normals at 0, 26.6,
@@ -389,9 +389,10 @@ def test_uniaxial_compression_breaks_in_shear_first(make_lmp, tmp_path, cone):
     * cone 0 (strict bond planes): the (2,1) bonds (63.4 deg) go first, at p = 1.561 sigma_c
       (computed here from the envelope);
     * cone auto (13.3 deg here, half the largest gap between bond directions): the bonds
-      whose cone holds the critical plane go first, at the principal criterion p = sigma_c."""
+      whose cone holds the critical plane go first, at the principal criterion p = sigma_c;
+      the same with smooth yes (the averaged stress of a uniform state is that state)."""
     sigma_c = 5e6
-    if cone == "0":
+    if cone.startswith("0"):
         p_pred = min(uniaxial_failure_stress(math.atan2(bx, by), sigma_c, M_B, S_HB, A_HB)
                      for bx, by in [(1, 2), (1, 1), (2, 1)])
     else:

@@ -51,7 +51,7 @@ def test_uniaxial_compression_peak(tmp_path):
 def test_biaxial_compression_peak(tmp_path):
     s3 = 0.1 * SIGMA_C
     s1 = hb_sigma1(s3)
-    h = run_example("compression", tmp_path, dx=1e-3, conf=s3, nramp=1500, strain_end=1.25 * s1 / 69e9)
+    h = run_example("compression", tmp_path, dx=1e-3, conf=s3, strain_end=1.25 * s1 / 69e9)
     peak = h[:, 2].max()
     print(f"biaxial 2D dx 1 mm, sigma_3 {s3 / 1e6:g} MPa: peak {peak / 1e6:.1f} MPa, Hoek-Brown "
           f"{s1 / 1e6:.1f} MPa, ratio {peak / s1:.4f}")
