@@ -74,40 +74,30 @@ def ucs_2d():
     return out
 
 
+def confined_series(example, prefix, strain_factor, **var):
+    """Peaks at sigma_3 = 0, 0.05, 0.1, 0.2 sigma_c against the Hoek-Brown sigma_1."""
+    jobs = [(f"{prefix}_{f:g}", f * SIGMA_C, hb_sigma1(f * SIGMA_C)) for f in (0.0, 0.05, 0.1, 0.2)]
+    out = {}
+    with ThreadPoolExecutor(ARGS.jobs) as ex:
+        futs = {tag: ex.submit(run, example, tag, conf=s3, strain_end=strain_factor * s1 / E, **var)
+                for tag, s3, s1 in jobs}
+        for tag, s3, s1 in jobs:
+            h = futs[tag].result()
+            p, _ = peak(h)
+            out[tag] = dict(sigma3=s3, peak=p, hb=s1, ratio=p / s1, curve=h[:, 1:3].tolist())
+    return out
+
+
 @case
 def biaxial_2d():
     """Plane strain compression with side pressure sigma_3 = 0, 0.05, 0.1, 0.2 sigma_c."""
-    out = {}
-    jobs = []
-    for f in (0.0, 0.05, 0.1, 0.2):
-        s3 = f * SIGMA_C
-        s1 = hb_sigma1(s3)
-        jobs.append((f"biax_{f:g}", s3, s1))
-    with ThreadPoolExecutor(ARGS.jobs) as ex:
-        futs = {tag: ex.submit(run, "compression", tag, dx=5e-4, rate=20.0, conf=s3,
-                               strain_end=1.25 * s1 / E) for tag, s3, s1 in jobs}
-        for tag, s3, s1 in jobs:
-            h = futs[tag].result()
-            p, e = peak(h)
-            out[tag] = dict(sigma3=s3, peak=p, hb=s1, ratio=p / s1, curve=h[:, 1:3].tolist())
-    return out
+    return confined_series("compression", "biax", 1.25, dx=5e-4, rate=20.0)
 
 
 @case
 def triaxial_3d():
     """3D compression of a 10 x 10 x 20 mm prism (dx 1 mm) at sigma_3 = 0, 0.05, 0.1, 0.2 sigma_c."""
-    out = {}
-    jobs = []
-    for f in (0.0, 0.05, 0.1, 0.2):
-        s3 = f * SIGMA_C
-        jobs.append((f"tri_{f:g}", s3, hb_sigma1(s3)))
-    with ThreadPoolExecutor(ARGS.jobs) as ex:
-        futs = {tag: ex.submit(run, "triaxial", tag, conf=s3, strain_end=1.2 * s1 / E) for tag, s3, s1 in jobs}
-        for tag, s3, s1 in jobs:
-            h = futs[tag].result()
-            p, e = peak(h)
-            out[tag] = dict(sigma3=s3, peak=p, hb=s1, ratio=p / s1, curve=h[:, 1:3].tolist())
-    return out
+    return confined_series("triaxial", "tri", 1.2)
 
 
 @case

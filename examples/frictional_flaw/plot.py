@@ -1,5 +1,5 @@
-"""Figure of the flagship example: stress-strain curve and the crack pattern just before the
-peak and at the end, coloured by damage (reads frictional_flaw.txt and frictional_flaw.dump)."""
+"""Figure of the flagship example: stress-strain curve and the crack pattern at 90 % of the
+peak load and at the end, coloured by damage (reads frictional_flaw.txt and frictional_flaw.dump)."""
 
 import pathlib
 import sys
@@ -18,8 +18,9 @@ h = np.loadtxt(HERE / "frictional_flaw.txt")
 snaps = read_dump(HERE / "frictional_flaw.dump")
 k = int(np.argmax(h[:, 2]))
 peak_step = h[k, 0]
-# the last snapshot before the peak (the wing cracks) and the last one
-before = max((s for s in snaps if s[0] <= peak_step), key=lambda s: s[0])
+# the wing cracks: the last snapshot before the load first reaches 90 % of the peak; and the end
+step90 = h[int(np.argmax(h[:, 2] >= 0.9 * h[k, 2])), 0]
+before = max((s for s in snaps if s[0] <= step90), key=lambda s: s[0])
 
 fig, axes = plt.subplots(1, 3, figsize=(10, 4.2), gridspec_kw={"width_ratios": [1.4, 1, 1]})
 ax = axes[0]
@@ -30,7 +31,7 @@ ax.text(0.05, SIGMA_C / 1e6 * 1.01, "sigma_c (intact)", fontsize=7)
 ax.set_xlabel("axial strain (1e-3)")
 ax.set_ylabel("axial stress (MPa)")
 ax.set_title(f"peak {h[k, 2] / 1e6:.1f} MPa = {h[k, 2] / SIGMA_C:.2f} sigma_c", fontsize=9)
-for ax, (step, _, c), name in ((axes[1], before, "before the peak"), (axes[2], snaps[-1], "end")):
+for ax, (step, _, c), name in ((axes[1], before, "90 % of the peak"), (axes[2], snaps[-1], "end")):
     sc = ax.scatter(c["x"] * 1e3, c["y"] * 1e3, c=c["f_dmg"], s=1.5, marker="s", linewidths=0,
                     cmap="inferno_r", vmin=0, vmax=0.6)
     ax.set_aspect("equal")
