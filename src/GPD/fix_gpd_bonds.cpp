@@ -28,7 +28,7 @@ using namespace FixConst;
 
 FixGPDBonds::FixGPDBonds(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), maxbond(0), npartner(nullptr), partner(nullptr), ref(nullptr),
-    omega(nullptr), bondbits(nullptr), lcorr(nullptr), stiffness(nullptr), state(nullptr), topology_stamp(0), bonds_created(false),
+    omega(nullptr), bondbits(nullptr), cohesive(nullptr), lcorr(nullptr), stiffness(nullptr), state(nullptr), topology_stamp(0), bonds_created(false),
     x0(nullptr), list(nullptr), grown(0), prd0{0.0, 0.0, 0.0}
 {
   if (narg != 3)
@@ -55,6 +55,7 @@ FixGPDBonds::~FixGPDBonds()
   memory->destroy(ref);
   memory->destroy(omega);
   memory->destroy(bondbits);
+  memory->destroy(cohesive);
   memory->destroy(lcorr);
   memory->destroy(stiffness);
   memory->destroy(state);
@@ -179,6 +180,7 @@ void FixGPDBonds::create_bonds()
       for (int d = 0; d < 3; d++) ref[i][3 * k + d] = found[i][k].d[d];
       omega[i][k] = 1.0;
       bondbits[i][k] = 0;
+      cohesive[i][2 * k] = cohesive[i][2 * k + 1] = 0.0;
     }
     state[i] = CORRECTION_STALE;
   }
@@ -266,10 +268,12 @@ void FixGPDBonds::resize_slots(int newmax)
   memory->destroy(ref);
   memory->destroy(omega);
   memory->destroy(bondbits);
+  memory->destroy(cohesive);
   memory->create(partner, atom->nmax, maxbond, "gpd/bonds:partner");
   memory->create(ref, atom->nmax, 3 * maxbond, "gpd/bonds:ref");
   memory->create(omega, atom->nmax, maxbond, "gpd/bonds:omega");
   memory->create(bondbits, atom->nmax, maxbond, "gpd/bonds:bondbits");
+  memory->create(cohesive, atom->nmax, 2 * maxbond, "gpd/bonds:cohesive");
   maxexchange = per_atom_values();
 }
 
@@ -308,6 +312,7 @@ void FixGPDBonds::grow_arrays(int nmax)
     memory->grow(ref, nmax, 3 * maxbond, "gpd/bonds:ref");
     memory->grow(omega, nmax, maxbond, "gpd/bonds:omega");
     memory->grow(bondbits, nmax, maxbond, "gpd/bonds:bondbits");
+    memory->grow(cohesive, nmax, 2 * maxbond, "gpd/bonds:cohesive");
   }
   for (int i = oldmax; i < nmax; i++) {    // atoms that appear later carry no bonds
     npartner[i] = 0;
@@ -330,6 +335,7 @@ void FixGPDBonds::copy_arrays(int i, int j, int)
     std::memcpy(ref[j], ref[i], 3 * n * sizeof(double));
     std::memcpy(omega[j], omega[i], n * sizeof(double));
     std::memcpy(bondbits[j], bondbits[i], n * sizeof(int));
+    std::memcpy(cohesive[j], cohesive[i], 2 * n * sizeof(double));
   }
 }
 
@@ -348,6 +354,8 @@ int FixGPDBonds::pack_atom(int i, double *buf) const
     buf[m++] = ref[i][3 * k + 2];
     buf[m++] = omega[i][k];
     buf[m++] = bondbits[i][k];
+    buf[m++] = cohesive[i][2 * k];
+    buf[m++] = cohesive[i][2 * k + 1];
   }
   return m;
 }
@@ -370,6 +378,8 @@ int FixGPDBonds::unpack_atom(int i, const double *buf)
     ref[i][3 * k + 2] = buf[m++];
     omega[i][k] = buf[m++];
     bondbits[i][k] = (int) buf[m++];
+    cohesive[i][2 * k] = buf[m++];
+    cohesive[i][2 * k + 1] = buf[m++];
   }
   return m;
 }
@@ -403,7 +413,7 @@ void FixGPDBonds::unpack_restart(int nlocal, int nth)
 
 int FixGPDBonds::size_restart(int i)
 {
-  return 1 + 2 + 9 + 1 + 3 + 6 * npartner[i];
+  return 1 + 2 + 9 + 1 + 3 + 8 * npartner[i];
 }
 
 int FixGPDBonds::maxsize_restart()

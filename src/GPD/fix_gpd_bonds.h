@@ -17,7 +17,7 @@ namespace LAMMPS_NS {
 class FixGPDBonds : public Fix {
  public:
   enum StateBits { CORRECTION_STALE = 1, FRAGMENT = 2 };
-  enum BondBits { BROKEN_TENSION = 1, BROKEN_SHEAR = 2, FLAW = 4 };
+  enum BondBits { BROKEN_TENSION = 1, BROKEN_SHEAR = 2, FLAW = 4, COHESIVE = 8 };
 
   FixGPDBonds(class LAMMPS *, int, char **);
   ~FixGPDBonds() override;
@@ -55,6 +55,7 @@ class FixGPDBonds : public Fix {
   double **ref;         // X_ij, 3 values per slot (z = 0 in 2D)
   double **omega;       // integrity, 1 intact, 0 broken
   int **bondbits;       // BondBits: how the bond broke, or that it crosses a flaw
+  double **cohesive;    // per slot: length at break, largest opening since (COHESIVE bonds)
   double **lcorr;       // L_i, row-major 3x3 (upper-left DxD used in 2D)
   double *stiffness;    // g_i = 1 - D_i^f, stiffness factor from fracture damage (eq. 10c)
   int *state;           // StateBits
@@ -74,7 +75,7 @@ class FixGPDBonds : public Fix {
   void create_bonds();
   void check_bonds();
   void resize_slots(int newmax);
-  int per_atom_values() const { return 2 + 3 + 6 * maxbond + 9 + 1; }
+  int per_atom_values() const { return 2 + 3 + 8 * maxbond + 9 + 1; }
   int pack_atom(int i, double *buf) const;
   int unpack_atom(int i, const double *buf);
 };

@@ -32,7 +32,7 @@ using namespace FixConst;
 
 FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), weibull(false), weibull_m(0.0), weibull_seed(0), sigma_t_override(-1.0),
-    force_a(false), cone_auto(true), cone(0.0), smooth(false),
+    force_a(false), softening(false), gf_override(-1.0), comm_area(false), cone_auto(true), cone(0.0), smooth(false),
     flaws_applied(false), pair(nullptr), bonds(nullptr), nmax(0), sigma(nullptr),
     damage(nullptr), ndamage(0)
 {
@@ -54,8 +54,17 @@ FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else if (key == "law") {
       need(1, "a value");
-      if (strcmp(arg[iarg + 1], "brittle") != 0)
-        error->all(FLERR, "fix gpd/damage: unknown law '{}'; available: brittle", arg[iarg + 1]);
+      if (strcmp(arg[iarg + 1], "brittle") == 0)
+        softening = false;
+      else if (strcmp(arg[iarg + 1], "softening") == 0)
+        softening = true;
+      else
+        error->all(FLERR, "fix gpd/damage: unknown law '{}'; available: brittle, softening", arg[iarg + 1]);
+      iarg += 2;
+    } else if (key == "G_f") {
+      need(1, "a value");
+      gf_override = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(gf_override > 0.0)) error->all(FLERR, "fix gpd/damage: G_f must be > 0 (got {})", arg[iarg + 1]);
       iarg += 2;
     } else if (key == "smooth") {
       need(1, "yes or no");
@@ -127,7 +136,7 @@ FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else {
       error->all(FLERR,
-                 "fix gpd/damage: unknown keyword '{}'; known: every, law, cone, smooth, weibull, "
+                 "fix gpd/damage: unknown keyword '{}'; known: every, law, G_f, cone, smooth, weibull, "
                  "flaw, sigma_t, sigma_c, m_b, s, a, force_a",
                  key);
     }
@@ -159,7 +168,8 @@ int FixGPDDamage::setmask()
 {
   // PRE_FORCE only for setup_pre_force (flaws cut before the first force evaluation);
   // pre_force itself does nothing
-  return END_OF_STEP | PRE_FORCE;
+  // POST_FORCE: the cohesive forces of the softening law
+  return END_OF_STEP | PRE_FORCE | (softening ? POST_FORCE : 0);
 }
 
 void FixGPDDamage::grow_work()
@@ -227,6 +237,13 @@ void FixGPDDamage::init()
     st.sigma_t = sigma_t_override > 0.0 ? sigma_t_override : (m->sigma_t > 0.0 ? m->sigma_t : st.hb.tensile_limit());
     if (!(st.sigma_t > 0.0))
       error->all(FLERR, "fix gpd/damage: tensile strength of type {} is zero (s = 0): give sigma_t", t);
+    st.fracture_energy = gf_override > 0.0 ? gf_override : m->fracture_energy;
+    st.youngs = m->youngs;
+    if (softening && !(st.fracture_energy > 0.0))
+      error->all(FLERR,
+                 "fix gpd/damage: law softening needs the fracture energy G_f of type {} (material {} "
+                 "gives none): add it to the material file or give G_f",
+                 t, m->name);
     // the envelope closes at s sigma_c / m_b: a larger tension cut-off could never be reached
     // on every plane, so it is lowered to the tip (decisions.rst, "tension cut-off")
     if (st.sigma_t > st.hb.tensile_limit()) {
@@ -268,8 +285,8 @@ void FixGPDDamage::setup_pre_force(int)
   if (bonds->created()) {
     if (cone_auto) cone = automatic_cone();
     if (comm->me == 0)
-      utils::logmesg(lmp, "fix gpd/damage: law brittle, cone {:.4g} deg{}\n", cone * 180.0 / M_PI,
-                     cone_auto ? " (auto)" : "");
+      utils::logmesg(lmp, "fix gpd/damage: law {}, cone {:.4g} deg{}\n", softening ? "softening" : "brittle",
+                     cone * 180.0 / M_PI, cone_auto ? " (auto)" : "");
   }
   update_damage();
 }
@@ -455,6 +472,11 @@ void FixGPDDamage::evaluate()
       if (pf.ratio < 1.0) continue;
       bonds->omega[i][k] = 0.0;
       bonds->bondbits[i][k] |= pf.mode == gpd::Onset::Tension ? FixGPDBonds::BROKEN_TENSION : FixGPDBonds::BROKEN_SHEAR;
+      if (softening) {    // the crack opens against a cohesive traction (eqs. 24a-24c)
+        bonds->bondbits[i][k] |= FixGPDBonds::COHESIVE;
+        bonds->cohesive[i][2 * k] = r;
+        bonds->cohesive[i][2 * k + 1] = 0.0;
+      }
       bonds->mark_changed(i);
       if (tag[i] < bonds->partner[i][k]) mine[pf.mode == gpd::Onset::Tension ? 0 : 1] += 1.0;
     }
@@ -481,6 +503,83 @@ void FixGPDDamage::update_damage()
   }
 }
 
+/* ----------------------------------------------------------------------
+   law softening (theory §3.5, eqs. 24a-24c): a broken bond carries the central cohesive
+   force A_ij t(w) while it opens, w = |x_ij| - (length at break); t falls linearly from the
+   bond's tensile strength to 0 at w_c,b and unloads towards the origin. A_ij is the bond's
+   share of crack area, so the bonds crossing a plane carry sigma_t per unit area at onset,
+   and w_c,b makes them dissipate G_f per unit area when the crack opens fully.
+------------------------------------------------------------------------- */
+
+void FixGPDDamage::post_force(int)
+{
+  if (!softening || !bonds->created() || !pair->state_valid()) return;
+  const int nlocal = atom->nlocal;
+  const int dim = domain->dimension;
+  const int nall = nlocal + atom->nghost;
+  area.assign(nall, 0.0);
+  // a_i = 2 d V_i / sum_k |X_ik| for atoms with a cohesive bond (eq. 24b)
+  for (int i = 0; i < nlocal; i++) {
+    bool any = false;
+    for (int k = 0; k < bonds->npartner[i] && !any; k++) any = bonds->bondbits[i][k] & FixGPDBonds::COHESIVE;
+    if (!any) continue;
+    double len = 0.0;
+    for (int k = 0; k < bonds->npartner[i]; k++) {
+      const double *X = &bonds->ref[i][3 * k];
+      len += std::sqrt(X[0] * X[0] + X[1] * X[1] + X[2] * X[2]);
+    }
+    area[i] = len > 0.0 ? 2.0 * dim * pair->reference_volume(i) / len : 0.0;
+  }
+  comm_area = true;
+  comm->forward_comm(this, 1);
+  comm_area = false;
+
+  double **x = atom->x;
+  double **f = atom->f;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  // w_c,b = kappa 2 G_f / sigma_t,b with kappa = 1 / (d <|cos|>): pi/4 in 2D, 2/3 in 3D (eq. 24c)
+  const double kappa = dim == 2 ? 0.25 * M_PI : 2.0 / 3.0;
+  const gpd::WeibullScale weibull_scale(weibull ? weibull_m : 1.0);
+  for (int i = 0; i < nlocal; i++) {
+    for (int k = 0; k < bonds->npartner[i]; k++) {
+      int &bits = bonds->bondbits[i][k];
+      if (!(bits & FixGPDBonds::COHESIVE)) continue;
+      const int j = pair->partner_index(i, k);
+      if (j < 0) continue;
+      double e[3] = {0.0, 0.0, 0.0}, r = 0.0;
+      for (int d = 0; d < dim; d++) {
+        e[d] = x[j][d] - x[i][d];
+        r += e[d] * e[d];
+      }
+      r = std::sqrt(r);
+      if (r == 0.0) continue;
+      const Strength &st = bond_strength(type[i], type[j]);
+      const double lambda =
+          weibull ? weibull_scale(gpd::pair_uniform(weibull_seed, tag[i], bonds->partner[i][k])) : 1.0;
+      const double sigma_b = lambda * st.sigma_t;
+      const double w_c = kappa * 2.0 * st.fracture_energy / sigma_b;
+      double &w_max = bonds->cohesive[i][2 * k + 1];
+      const double w = r - bonds->cohesive[i][2 * k];
+      double t = 0.0;
+      if (w >= w_max) {
+        t = sigma_b * std::max(0.0, 1.0 - w / w_c);
+        w_max = w;
+      } else if (w > 0.0) {
+        // towards the origin, but never stiffer than the bond was elastically (stability)
+        const double w_e = sigma_b * bonds->cohesive[i][2 * k] / st.youngs;
+        t = sigma_b * (1.0 - w_max / w_c) * w / std::max(w_max, w_e);
+      }
+      if (w_max >= w_c) {
+        bits &= ~FixGPDBonds::COHESIVE;    // fully open: a free crack face from now on
+        continue;
+      }
+      const double a_ij = 0.5 * (area[i] + area[j]);
+      for (int d = 0; d < dim; d++) f[i][d] += a_ij * t * e[d] / r;
+    }
+  }
+}
+
 double FixGPDDamage::compute_vector(int n)
 {
   return nbroken[n];
@@ -489,6 +588,10 @@ double FixGPDDamage::compute_vector(int n)
 int FixGPDDamage::pack_forward_comm(int n, int *list, double *buf, int, int *)
 {
   int m = 0;
+  if (comm_area) {
+    for (int ii = 0; ii < n; ii++) buf[m++] = area[list[ii]];
+    return m;
+  }
   for (int ii = 0; ii < n; ii++)
     for (int c = 0; c < 6; c++) buf[m++] = sigma[list[ii]][c];
   return m;
@@ -497,6 +600,10 @@ int FixGPDDamage::pack_forward_comm(int n, int *list, double *buf, int, int *)
 void FixGPDDamage::unpack_forward_comm(int n, int first, double *buf)
 {
   int m = 0;
+  if (comm_area) {
+    for (int i = first; i < first + n; i++) area[i] = buf[m++];
+    return;
+  }
   for (int i = first; i < first + n; i++)
     for (int c = 0; c < 6; c++) sigma[i][c] = buf[m++];
 }

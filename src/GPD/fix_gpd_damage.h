@@ -24,6 +24,7 @@ class FixGPDDamage : public Fix {
   void setup_pre_force(int) override;
   void pre_force(int) override {}
   void end_of_step() override;
+  void post_force(int) override;
   double compute_vector(int) override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
@@ -42,6 +43,8 @@ class FixGPDDamage : public Fix {
   struct Strength {
     gpd::HoekBrown hb;
     double sigma_t;
+    double fracture_energy;    // G_f of the softening law
+    double youngs;             // E, for the unloading stiffness of the cohesive law
   };
   // bonds whose mean gauge is below this fraction of lambda cannot fail (eq. 22e); the
   // margin covers round-off of the gauge bound
@@ -54,6 +57,10 @@ class FixGPDDamage : public Fix {
   double sigma_t_override;
   double hb_override[4];    // sigma_c, m_b, s, a; NaN when not given
   bool force_a;
+  bool softening;        // law softening: cohesive forces on broken bonds
+  double gf_override;    // G_f for every type; <= 0 when not given
+  bool comm_area;        // forward comm carries the area weights (else the stresses)
+  std::vector<double> area;    // a_i of local and ghost atoms (eq. 24b), work array
   bool cone_auto;
   double cone;           // half-angle of the planes a bond stands for, radians (eq. 22b)
   bool smooth;           // judge bonds by the kernel-averaged stress (eq. 21a)

@@ -486,12 +486,16 @@ write_dump all custom final.dump id x y vx vy f_d c_nb modify sort id format flo
 
 # ---- e. restart in the middle of cracking --------------------------------------------
 
-def test_restart_in_the_middle_of_cracking(make_lmp, tmp_path):
+@pytest.mark.parametrize("law", ["brittle", "softening G_f 0.5"])
+def test_restart_in_the_middle_of_cracking(make_lmp, tmp_path, law):
+    """A restart written while the bar cracks continues bitwise as the uninterrupted run; with
+    law softening the cohesive state of the broken bonds (length at break, largest opening)
+    is in the restart too (G_f 0.5 J/m^2: cohesive bonds are still open at the restart)."""
     n = (20, 40)
     sigma_t = 1e6
     rate = sigma_t / effective_modulus() / (400 * time_step())
     flaw = " ".join(map(repr, FLAW_BAR))
-    dargs = f"flaw {flaw} sigma_t {sigma_t!r} weibull 6 12345"
+    dargs = f"law {law} flaw {flaw} sigma_t {sigma_t!r} weibull 6 12345"
     restart = tmp_path / "mid.restart"
     n1, n2 = 380, 120
 
@@ -657,7 +661,20 @@ def test_error_unknown_keyword(make_lmp):
 
 def test_error_unknown_law(make_lmp):
     expect_error(make_lmp, small() + gpd_pair() + "fix d all gpd/damage law ductile\n",
-                 r"unknown law 'ductile'; available: brittle")
+                 r"unknown law 'ductile'; available: brittle, softening")
+
+
+def test_error_softening_without_fracture_energy(make_lmp, tmp_path):
+    mat = tmp_path / "nogf.gpd"
+    gpdtest.write_material(mat, name="nogf")   # no G_f column
+    text = small() + f"pair_style gpd/bond {H!r}\npair_coeff * * {mat} nogf\n" + \
+        "fix d all gpd/damage law softening\nrun 0\n"
+    expect_error(make_lmp, text, r"law softening needs the fracture energy G_f of type 1 \(material nogf")
+
+
+def test_error_fracture_energy_not_positive(make_lmp):
+    expect_error(make_lmp, small() + gpd_pair() + "fix d all gpd/damage law softening G_f 0\n",
+                 r"G_f must be > 0")
 
 
 @pytest.mark.parametrize("args,pattern", [

@@ -81,3 +81,28 @@ def test_brazilian_disc(tmp_path):
     assert r.min() < 0.2, "damage must start near the centre"
     assert ax.max() < 0.2, "along the loaded diameter"
     assert r.max() < 0.9, "not under the loading arcs"
+
+
+def test_softening_dissipates_the_fracture_energy(tmp_path):
+    """law softening: a notched granite bar (examples/notched_bar, 20 x 40 mm, ligament 10 mm)
+    pulled into two pieces dissipates G_f = 30.4 J/m^2 per unit crack area within 10 % at
+    dx = 0.5 mm and 0.25 mm (work of the grips minus the energy left, mean over the last
+    quarter of the run, after separation). Two ranks each. About 4 minutes."""
+    G_F, LIGAMENT = 30.4, 0.01
+    out = {}
+    for dx in (5e-4, 2.5e-4):
+        wd = tmp_path / f"dx{dx:g}"
+        wd.mkdir()
+        tag = "nb"
+        res = gpdtest.run_lmp(EXAMPLES / "notched_bar" / "in.notched_bar", wd, nprocs=2, timeout=1200,
+                              variables=dict(dx=dx, nsteps=int(round(24000 * 5e-4 / dx)), tag=tag))
+        assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+        h = np.loadtxt(wd / f"{tag}.txt")
+        t = h[:, 0] * 3e-5 * dx
+        work = np.concatenate([[0.0], np.cumsum(0.5 * (h[1:, 1] + h[:-1, 1]) * np.diff(t))])
+        g = (work - (h[:, 2] - h[0, 2])) / LIGAMENT
+        out[dx] = g[int(0.75 * len(g)):].mean()
+        print(f"notched bar dx {dx * 1e3:g} mm: dissipated {out[dx]:.2f} J/m^2 = {out[dx] / G_F:.4f} G_f; "
+              f"final grip force {h[-1, 5]:.0f} N (peak {-h[:, 5].min():.0f} N)")
+    for dx, g in out.items():
+        assert abs(g / G_F - 1.0) < 0.10, f"dx {dx}: {g:.2f} J/m^2"

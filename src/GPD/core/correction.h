@@ -14,7 +14,7 @@ namespace gpd {
 
 // Smallest ratio of singular values of M for which L = M^-1 is accepted. Below it the
 // particle's intact bonds no longer span the space: it is a free fragment (theory §2.4).
-constexpr double kFragmentConditionLimit = 1.0e-3;
+constexpr double kFragmentConditionLimit = 2.0e-1;
 
 template <int D> inline void add_to_shape_matrix(Mat<D> &M, double omega, const Vec<D> &g, const Vec<D> &X)
 {
