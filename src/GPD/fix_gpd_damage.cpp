@@ -21,6 +21,7 @@
 #include "update.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -31,12 +32,17 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), weibull(false), weibull_m(0.0), weibull_seed(0), sigma_t_override(-1.0),
+    Fix(lmp, narg, arg), weibull(false), weibull_m(0.0), weibull_seed(0),
     force_a(false), softening(false), gf_override(-1.0), comm_area(false), cone_auto(true), cone(0.0), smooth(false),
     flaws_applied(false), pair(nullptr), bonds(nullptr), nmax(0), sigma(nullptr),
     damage(nullptr), ndamage(0)
 {
-  for (double &v : hb_override) v = std::numeric_limits<double>::quiet_NaN();    // not given
+  // strength overrides per type: NaN = not given; 'type T' selects the types that the
+  // strength keywords after it apply to (all types before any 'type')
+  std::array<double, 5> none;
+  none.fill(std::numeric_limits<double>::quiet_NaN());
+  override.assign(atom->ntypes + 1, none);
+  int type_lo = 1, type_hi = atom->ntypes;
   for (double &n : nbroken) n = 0.0;
   nevery = 1;
   const int dim = domain->dimension;
@@ -120,15 +126,16 @@ FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
       }
       flaws.push_back(fl);
       iarg += 1 + nval;
-    } else if (key == "sigma_t") {
-      need(1, "a value");
-      sigma_t_override = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(sigma_t_override > 0.0)) error->all(FLERR, "fix gpd/damage: sigma_t must be > 0");
+    } else if (key == "type") {
+      need(1, "an atom type (wildcards allowed)");
+      utils::bounds(FLERR, arg[iarg + 1], 1, atom->ntypes, type_lo, type_hi, error);
       iarg += 2;
-    } else if (key == "sigma_c" || key == "m_b" || key == "s" || key == "a") {
+    } else if (key == "sigma_t" || key == "sigma_c" || key == "m_b" || key == "s" || key == "a") {
       need(1, "a value");
-      const int k = key == "sigma_c" ? 0 : key == "m_b" ? 1 : key == "s" ? 2 : 3;
-      hb_override[k] = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      const int k = key == "sigma_c" ? 0 : key == "m_b" ? 1 : key == "s" ? 2 : key == "a" ? 3 : 4;
+      const double val = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (k == 4 && !(val > 0.0)) error->all(FLERR, "fix gpd/damage: sigma_t must be > 0");
+      for (int t = type_lo; t <= type_hi; t++) override[t][k] = val;
       iarg += 2;
     } else if (key == "force_a") {
       need(1, "yes or no");
@@ -137,7 +144,7 @@ FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
     } else {
       error->all(FLERR,
                  "fix gpd/damage: unknown keyword '{}'; known: every, law, G_f, cone, smooth, weibull, "
-                 "flaw, sigma_t, sigma_c, m_b, s, a, force_a",
+                 "flaw, type, sigma_t, sigma_c, m_b, s, a, force_a",
                  key);
     }
   }
@@ -218,10 +225,11 @@ void FixGPDDamage::init()
     const gpd::Material *m = pair->material_of_type(t);
     if (!m) continue;
     Strength &st = strength[t];
-    st.hb.sigma_c = std::isnan(hb_override[0]) ? m->sigma_c : hb_override[0];
-    st.hb.m_b = std::isnan(hb_override[1]) ? m->m_b : hb_override[1];
-    st.hb.s = std::isnan(hb_override[2]) ? m->s : hb_override[2];
-    st.hb.a = std::isnan(hb_override[3]) ? m->a : hb_override[3];
+    const std::array<double, 5> &ov = override[t];
+    st.hb.sigma_c = std::isnan(ov[0]) ? m->sigma_c : ov[0];
+    st.hb.m_b = std::isnan(ov[1]) ? m->m_b : ov[1];
+    st.hb.s = std::isnan(ov[2]) ? m->s : ov[2];
+    st.hb.a = std::isnan(ov[3]) ? m->a : ov[3];
     if (!(st.hb.sigma_c > 0.0))
       error->all(FLERR, "fix gpd/damage: sigma_c of type {} must be > 0 (got {})", t, st.hb.sigma_c);
     if (!(st.hb.m_b > 0.0)) error->all(FLERR, "fix gpd/damage: m_b of type {} must be > 0 (got {})", t, st.hb.m_b);
@@ -234,7 +242,7 @@ void FixGPDDamage::init()
                  t, st.hb.a);
     if (force_a && !(st.hb.a > 0.0 && st.hb.a < 1.0))
       error->all(FLERR, "fix gpd/damage: a of type {} must lie in (0, 1) (got {})", t, st.hb.a);
-    st.sigma_t = sigma_t_override > 0.0 ? sigma_t_override : (m->sigma_t > 0.0 ? m->sigma_t : st.hb.tensile_limit());
+    st.sigma_t = !std::isnan(ov[4]) ? ov[4] : (m->sigma_t > 0.0 ? m->sigma_t : st.hb.tensile_limit());
     if (!(st.sigma_t > 0.0))
       error->all(FLERR, "fix gpd/damage: tensile strength of type {} is zero (s = 0): give sigma_t", t);
     st.fracture_energy = gf_override > 0.0 ? gf_override : m->fracture_energy;

@@ -9,6 +9,7 @@
 
 #include "hoek_brown.h"
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -54,8 +55,7 @@ class FixGPDDamage : public Fix {
   bool weibull;
   double weibull_m;
   std::uint64_t weibull_seed;
-  double sigma_t_override;
-  double hb_override[4];    // sigma_c, m_b, s, a; NaN when not given
+  std::vector<std::array<double, 5>> override;    // per type: sigma_c, m_b, s, a, sigma_t; NaN: not given
   bool force_a;
   bool softening;        // law softening: cohesive forces on broken bonds
   double gf_override;    // G_f for every type; <= 0 when not given

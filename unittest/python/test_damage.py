@@ -684,3 +684,21 @@ def test_error_fracture_energy_not_positive(make_lmp):
 ])
 def test_error_bad_values(make_lmp, args, pattern):
     expect_error(make_lmp, small() + gpd_pair() + f"fix d all gpd/damage {args}\n", pattern)
+
+
+def test_strength_overrides_per_type(tmp_path):
+    """'type T' makes the strength keywords after it apply to type T only: with
+    'sigma_t 5e6 type 2 sigma_t 9e6' only type 2 has a cut-off above the Hoek-Brown tip
+    (granite 6.25 MPa), which the fix reports and replaces by the tip."""
+    text = gpdtest.plugin_header() + small(ntypes=2) + gpd_pair("granite granite") + """
+region upper block INF INF 2.5e-3 INF INF INF units box
+set region upper type 2
+fix d all gpd/damage sigma_t 5e6 type 2 sigma_t 9e6
+run 0
+"""
+    (tmp_path / "in.types").write_text(text)
+    res = gpdtest.run_lmp("in.types", tmp_path)
+    assert res.returncode == 0, res.stdout[-2000:]
+    log = (tmp_path / "log.lammps").read_text()
+    assert re.search(r"type 2: sigma_t 9e\+06 is above the Hoek-Brown tip", log)
+    assert not re.search(r"type 1: sigma_t .* is above the Hoek-Brown tip", log)
