@@ -215,6 +215,16 @@ def main():
     write_report(results)
 
 
+def save_figure(fig, ax, name, xlabel, ylabel, fontsize=8):
+    import matplotlib.pyplot as plt
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=fontsize)
+    fig.tight_layout()
+    fig.savefig(FIG / name, dpi=130)
+    plt.close(fig)
+
+
 def write_report(results):
     import matplotlib
     matplotlib.use("Agg")
@@ -232,12 +242,7 @@ def write_report(results):
             c = np.array(r["curve"])
             ax.plot(c[:, 0] * 1e3, c[:, 1] / 1e6, label=f"dx {r['dx'] * 1e3:g} mm, {r['rate']:g}/s")
         ax.axhline(SIGMA_C / 1e6, color="k", ls=":", lw=1, label="sigma_c")
-        ax.set_xlabel("axial strain (1e-3)")
-        ax.set_ylabel("axial stress (MPa)")
-        ax.legend(fontsize=7)
-        fig.tight_layout()
-        fig.savefig(FIG / "ucs_2d.png", dpi=130)
-        plt.close(fig)
+        save_figure(fig, ax, "ucs_2d.png", "axial strain (1e-3)", "axial stress (MPa)", fontsize=7)
         lines += ["", "![](../../doc/figures/ucs_2d.png)", ""]
     if "biaxial_2d" in results:
         lines += ["## Biaxial compression, plane strain (dx 0.5 mm, 20/s)", "",
@@ -253,12 +258,7 @@ def write_report(results):
         ax.plot([], [], "o", color="C0", label="GPD 2D biaxial")
         if "triaxial_3d" in results:
             ax.plot([], [], "s", color="C1", label="GPD 3D triaxial")
-        ax.set_xlabel("sigma_3 (MPa)")
-        ax.set_ylabel("peak sigma_1 (MPa)")
-        ax.legend(fontsize=8)
-        fig.tight_layout()
-        fig.savefig(FIG / "hoek_brown_peaks.png", dpi=130)
-        plt.close(fig)
+        save_figure(fig, ax, "hoek_brown_peaks.png", "sigma_3 (MPa)", "peak sigma_1 (MPa)")
         lines += ["", "![](../../doc/figures/hoek_brown_peaks.png)", ""]
     if "triaxial_3d" in results:
         lines += ["## Uniaxial and triaxial compression, 3D (10 x 10 x 20 mm, dx 1 mm, 20/s)", "",
@@ -287,12 +287,7 @@ def write_report(results):
             lines.append(f"| {tag} | {r['peak'] / 1e6:.1f} | {r['ratio']:.3f} |")
             c = np.array(r["curve"])
             ax.plot(c[:, 0] * 1e3, c[:, 1] / 1e6, label=tag)
-        ax.set_xlabel("axial strain (1e-3)")
-        ax.set_ylabel("axial stress (MPa)")
-        ax.legend(fontsize=8)
-        fig.tight_layout()
-        fig.savefig(FIG / "flawed_stress_strain.png", dpi=130)
-        plt.close(fig)
+        save_figure(fig, ax, "flawed_stress_strain.png", "axial strain (1e-3)", "axial stress (MPa)")
         lines += ["", "![](../../doc/figures/flaw_one.png) ![](../../doc/figures/flaw_two.png)",
                   "![](../../doc/figures/flawed_stress_strain.png)", ""]
     (HERE / "results.md").write_text("\n".join(lines) + "\n")
