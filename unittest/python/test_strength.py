@@ -106,3 +106,23 @@ def test_softening_dissipates_the_fracture_energy(tmp_path):
               f"final grip force {h[-1, 5]:.0f} N (peak {-h[:, 5].min():.0f} N)")
     for dx, g in out.items():
         assert abs(g / G_F - 1.0) < 0.10, f"dx {dx}: {g:.2f} J/m^2"
+
+
+def test_softening_same_on_one_and_two_ranks(tmp_path):
+    """The cohesive forces (area weights communicated to ghosts) do not depend on the
+    decomposition: the notched bar at dx 1 mm, 3000 steps into cracking, gives the same
+    energy and grip force on 1 and 2 ranks."""
+    rows = {}
+    for np_ in (1, 2):
+        wd = tmp_path / f"np{np_}"
+        wd.mkdir()
+        res = gpdtest.run_lmp(EXAMPLES / "notched_bar" / "in.notched_bar", wd, nprocs=np_, timeout=600,
+                              variables=dict(dx=1e-3, nsteps=3000, tag="nb"))
+        assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+        rows[np_] = np.loadtxt(wd / "nb.txt")
+    a, b = rows[1], rows[2]
+    print(f"softening 1 vs 2 ranks: max rel. difference of pe+ke {np.max(np.abs(a[:, 2] - b[:, 2]) / np.abs(a[:, 2]).max()):.1e}, "
+          f"grip force {np.max(np.abs(a[:, 5] - b[:, 5])) / np.abs(a[:, 5]).max():.1e}")
+    assert a.shape == b.shape
+    assert np.allclose(a[:, 2], b[:, 2], rtol=1e-9, atol=1e-12 * np.abs(a[:, 2]).max())
+    assert np.allclose(a[:, 5], b[:, 5], rtol=1e-9, atol=1e-9 * np.abs(a[:, 5]).max())
