@@ -8,7 +8,7 @@ Runs examples/notched_bar/in.notched_bar: a 20 x 40 mm bar with a notch to mid-w
 apart quasi-statically until it is in two pieces. The dissipated energy is the work of the
 grips minus the energy left in the bar (pe + ke), over the ligament area (10 mm x 1 m), taken
 as the mean over the last quarter of the run (after separation; the spread is reported).
-Writes results.md and results.json here.
+Writes results.md and results.json here and doc/figures/fracture_energy.png.
 """
 
 import argparse
@@ -46,12 +46,39 @@ def run(dx):
                 ratio=float(tail.mean() / G_F), peak_force=float(-h[:, 5].min()))
 
 
+def plot(spacings):
+    """doc/figures/fracture_energy.png: dissipated energy per crack area and grip force."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(5.5, 5.5), sharex=True)
+    for dx in spacings:
+        h = np.loadtxt(EX / f"nb_dx{dx * 1e3:g}.txt")
+        t = h[:, 0] * 3e-5 * dx * 1e6
+        ax1.plot(t, dissipated(h, 3e-5 * dx), label=f"dx {dx * 1e3:g} mm")
+        ax2.plot(t, -h[:, 5] / 1e3, label=f"dx {dx * 1e3:g} mm")
+    ax1.axhline(G_F, color="k", ls=":", lw=1, label="G_f (input)")
+    ax1.set_ylabel("W_ext - (pe + ke), J/m^2")
+    ax1.set_ylim(0, 1.5 * G_F)
+    ax1.legend(fontsize=8)
+    ax2.set_ylabel("grip force (kN)")
+    ax2.set_xlabel("time (us)")
+    fig.tight_layout()
+    fig.savefig(REPO / "doc" / "figures" / "fracture_energy.png", dpi=130)
+    plt.close(fig)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--spacings", nargs="*", type=float, default=[5e-4, 2.5e-4])
+    ap.add_argument("--plot-only", action="store_true", help="redraw the figure from the last runs")
     args = ap.parse_args()
+    if args.plot_only:
+        plot(args.spacings)
+        return
     with ThreadPoolExecutor(2) as ex:
         res = list(ex.map(run, args.spacings))
+    plot(args.spacings)
     (HERE / "results.json").write_text(json.dumps(res, indent=1))
     lines = ["# Fracture energy of the softening law (bench/fracture_energy/run.py)", "",
              f"Notched granite bar 20 x 40 mm, ligament 10 mm, input G_f = {G_F} J/m^2.", "",
@@ -60,6 +87,7 @@ def main():
     for r in res:
         lines.append(f"| {r['dx'] * 1e3:g} | {r['G']:.2f} | {r['ratio']:.4f} | {r['G_min']:.2f} - {r['G_max']:.2f} | "
                      f"{r['peak_force']:.0f} |")
+    lines += ["", "![](../../doc/figures/fracture_energy.png)"]
     (HERE / "results.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

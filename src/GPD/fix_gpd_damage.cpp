@@ -522,6 +522,8 @@ void FixGPDDamage::update_damage()
 void FixGPDDamage::post_force(int)
 {
   if (!softening || !bonds->created() || !pair->state_valid()) return;
+  // no cohesive bond can exist before the first break (global counts): nothing to scan
+  if (nbroken[0] + nbroken[1] == 0.0) return;
   const int nlocal = atom->nlocal;
   const int dim = domain->dimension;
   const int nall = nlocal + atom->nghost;
