@@ -29,7 +29,7 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 namespace {
-enum CommMode { COMM_PREDICTED, COMM_COUNT };
+enum CommMode { COMM_PREDICTED, COMM_COUNT, COMM_NORMAL };
 // A pair stays in contact up to this factor beyond its contact distance: the overlap term
 // pushes touching pairs out to the contact distance exactly, and without the band they
 // would flicker in and out of contact and creep (decisions.rst).
@@ -38,7 +38,7 @@ constexpr double kTouch = 1.0 + 1.0e-3;
 
 FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), contact_distance(0.0), use_bodies(false), prescribed_bit(0), pair(nullptr), bonds(nullptr),
-    list(nullptr), nmax(0), vf(nullptr), mass_of(nullptr), ncontact(nullptr), fcontact(nullptr),
+    list(nullptr), nmax(0), vf(nullptr), normal(nullptr), mass_of(nullptr), ncontact(nullptr), fcontact(nullptr),
     comm_mode(COMM_PREDICTED), work(0.0), nstick(0.0), nslip(0.0)
 {
   if (narg < 5 || strcmp(arg[3], "mu_k") != 0)
@@ -70,6 +70,9 @@ FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
       utils::bounds(FLERR, arg[iarg + 2], 1, ntypes, jlo, jhi, error);
       for (int a = ilo; a <= ihi; a++)
         for (int b = jlo; b <= jhi; b++) body_pair[a * (ntypes + 1) + b] = body_pair[b * (ntypes + 1) + a] = 1;
+      body_type.resize(ntypes + 1, 0);
+      for (int a = ilo; a <= ihi; a++) body_type[a] = 1;
+      for (int b = jlo; b <= jhi; b++) body_type[b] = 1;
       use_bodies = true;
       iarg += 3;
     } else if (key == "types") {
@@ -137,6 +140,7 @@ FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
 FixGPDFriction::~FixGPDFriction()
 {
   memory->destroy(vf);
+  memory->destroy(normal);
   memory->destroy(mass_of);
   memory->destroy(ncontact);
   memory->destroy(fcontact);
@@ -152,6 +156,7 @@ void FixGPDFriction::grow()
   if (atom->nmax <= nmax) return;
   nmax = atom->nmax;
   memory->grow(vf, nmax, 3, "gpd/friction:vf");
+  memory->grow(normal, nmax, 4, "gpd/friction:normal");
   memory->grow(mass_of, nmax, "gpd/friction:mass");
   memory->grow(ncontact, nmax, "gpd/friction:ncontact");
   memory->grow(fcontact, nmax, 3, "gpd/friction:fcontact");
@@ -176,9 +181,13 @@ void FixGPDFriction::init()
     if (contact_distance <= 0.0) contact_distance = domain->lattice ? domain->lattice->xlattice : 0.0;
     if (!(contact_distance > 0.0))
       error->all(FLERR, "fix gpd/friction: give the contact distance of bodies with 'distance d'");
-    if (contact_distance > pair->bond_cutoff())
-      error->all(FLERR, "fix gpd/friction: contact distance {} exceeds the pair cutoff 2h = {}",
-                 contact_distance, pair->bond_cutoff());
+    // candidates reach a lateral offset of kLateralReach d (eq. 28c) within the pair's list
+    const double reach = kTouch * contact_distance * std::sqrt(1.0 + gpd::kLateralReach * gpd::kLateralReach);
+    if (reach > pair->bond_cutoff())
+      error->all(FLERR,
+                 "fix gpd/friction: contact distance {} reaches {} (with the lateral reach of 0.75 d), "
+                 "beyond the pair cutoff 2h = {}; use a smaller distance or a larger h",
+                 contact_distance, reach, pair->bond_cutoff());
     neighbor->add_request(this, NeighConst::REQ_FULL);
   }
   if (strcmp(update->integrate_style, "verlet") != 0)
@@ -210,6 +219,14 @@ void FixGPDFriction::post_force(int)
   }
   comm_mode = COMM_PREDICTED;
   comm->forward_comm(this, 4);
+  if (use_bodies) {
+    if (dim == 2)
+      surface_normals<2>();
+    else
+      surface_normals<3>();
+    comm_mode = COMM_NORMAL;
+    comm->forward_comm(this, 4);
+  }
 
   double dwork = 0.0, dstick = 0.0, dslip = 0.0;
   for (int pass = 0; pass < 2; pass++) {
@@ -230,6 +247,33 @@ void FixGPDFriction::post_force(int)
 }
 
 /* ----------------------------------------------------------------------
+   outward surface normals of the particles of body types (eq. 28a), from their intact bonds
+------------------------------------------------------------------------- */
+
+template <int D> void FixGPDFriction::surface_normals()
+{
+  const int nlocal = atom->nlocal;
+  double **x = atom->x;
+  const int *type = atom->type;
+  for (int i = 0; i < nlocal; i++) {
+    gpd::SurfaceNormal<D> s;
+    if (body_type[type[i]] && (atom->mask[i] & groupbit)) {
+      for (int k = 0; k < bonds->npartner[i]; k++) {
+        if (bonds->omega[i][k] == 0.0) continue;
+        const int j = pair->partner_index(i, k);
+        if (j < 0) continue;
+        gpd::Vec<D> d;
+        for (int c = 0; c < D; c++) d[c] = x[i][c] - x[j][c];
+        s.add(d);
+      }
+    }
+    const gpd::SurfacePoint<D> p = s.point();
+    for (int c = 0; c < 3; c++) normal[i][c] = c < D ? p.a[c] : 0.0;
+    normal[i][3] = p.sharpness;
+  }
+}
+
+/* ----------------------------------------------------------------------
    pass 0 counts each particle's contacts; pass 1 applies eqs. 25-27 with the reduced
    mass shared by max(n_i, n_j) contacts, so a particle pressed into many contacts is not
    over-corrected. Both ends of a pair compute the same force from the same data.
@@ -246,10 +290,11 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
   const int *type = atom->type;
   const tagint *tag = atom->tag;
   const int ntypes = atom->ntypes;
-  const double dcsq = kTouch * kTouch * contact_distance * contact_distance;
+  // body pairs: candidates within the reach of eq. 28c, in contact below the distance
+  const double touch = kTouch * contact_distance;
+  const double reachsq = touch * touch * (1.0 + gpd::kLateralReach * gpd::kLateralReach);
 
-  auto contact = [&](int i, int j, double reach, double rsq) {
-    const double r = std::sqrt(rsq);
+  auto contact = [&](int i, int j, const Vec &n, double overlap) {
     // a particle of the prescribed group moves as imposed: it has infinite mass for the pair
     const bool fixed_i = (mask[i] & prescribed_bit) != 0, fixed_j = (mask[j] & prescribed_bit) != 0;
     if (fixed_i && fixed_j) return;
@@ -257,15 +302,13 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
       ncontact[i] += 1.0;
       return;
     }
-    Vec n;
-    for (int d = 0; d < D; d++) n[d] = (x[j][d] - x[i][d]) / r;
     Vec w;
     for (int d = 0; d < D; d++) w[d] = vf[j][d] - vf[i][d];
     const double share = fixed_i ? ncontact[j] : fixed_j ? ncontact[i] : std::max(ncontact[i], ncontact[j]);
     const double mpair = fixed_i ? mass_of[j] : fixed_j ? mass_of[i] : mass_of[i] * mass_of[j] / (mass_of[i] + mass_of[j]);
     const double mred = mpair / std::max(share, 1.0);
     const gpd::FrictionLaw &lw = laws[(size_t) type[i] * (ntypes + 1) + type[j]];
-    const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, reach - r));
+    const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, overlap));
     if (c.mode == gpd::ContactMode::Open) return;
     for (int d = 0; d < D; d++) {
       if (!fixed_i) f[i][d] -= c.on_j[d];    // prescribed motion: the reaction is reported only
@@ -303,7 +346,12 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
         const double dx = x[j][d] - x[i][d];
         rsq += dx * dx;
       }
-      if (rsq < kTouch * kTouch * r0sq && rsq > 0.0) contact(i, j, std::sqrt(r0sq), rsq);
+      if (rsq < kTouch * kTouch * r0sq && rsq > 0.0) {
+        const double r = std::sqrt(rsq);
+        Vec n;
+        for (int d = 0; d < D; d++) n[d] = (x[j][d] - x[i][d]) / r;
+        contact(i, j, n, std::sqrt(r0sq) - r);
+      }
     }
     // separate bodies from the neighbor list
     if (use_bodies && list) {
@@ -312,12 +360,20 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
       for (int jj = 0; jj < jnum; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
         if (!body_pair[type[i] * (ntypes + 1) + type[j]] || !(mask[j] & groupbit)) continue;
-        double rsq = 0.0;
+        Vec r;
+        gpd::SurfacePoint<D> p_i, p_j;
         for (int d = 0; d < D; d++) {
-          const double dx = x[j][d] - x[i][d];
-          rsq += dx * dx;
+          r[d] = x[j][d] - x[i][d];
+          p_i.a[d] = normal[i][d];
+          p_j.a[d] = normal[j][d];
         }
-        if (rsq < dcsq && rsq > 0.0) contact(i, j, contact_distance, rsq);
+        p_i.sharpness = normal[i][3];
+        p_j.sharpness = normal[j][3];
+        const double rsq = r.squaredNorm();
+        if (!(rsq < reachsq && rsq > 0.0)) continue;
+        const auto g = gpd::body_contact_geometry<D>(p_i, p_j, r);
+        if (g.gap < touch && g.lateral < gpd::kLateralReach * contact_distance)
+          contact(i, j, g.n, contact_distance - g.gap);
       }
     }
   }
@@ -339,6 +395,11 @@ int FixGPDFriction::pack_forward_comm(int n, int *list_, double *buf, int, int *
       buf[m++] = vf[j][1];
       buf[m++] = vf[j][2];
       buf[m++] = mass_of[j];
+    } else if (comm_mode == COMM_NORMAL) {
+      buf[m++] = normal[j][0];
+      buf[m++] = normal[j][1];
+      buf[m++] = normal[j][2];
+      buf[m++] = normal[j][3];
     } else {
       buf[m++] = ncontact[j];
     }
@@ -355,6 +416,11 @@ void FixGPDFriction::unpack_forward_comm(int n, int first, double *buf)
       vf[i][1] = buf[m++];
       vf[i][2] = buf[m++];
       mass_of[i] = buf[m++];
+    } else if (comm_mode == COMM_NORMAL) {
+      normal[i][0] = buf[m++];
+      normal[i][1] = buf[m++];
+      normal[i][2] = buf[m++];
+      normal[i][3] = buf[m++];
     } else {
       ncontact[i] = buf[m++];
     }
@@ -377,5 +443,5 @@ void FixGPDFriction::restart(char *buf)
 
 double FixGPDFriction::memory_usage()
 {
-  return (double) nmax * 8 * sizeof(double);
+  return (double) nmax * 12 * sizeof(double);
 }

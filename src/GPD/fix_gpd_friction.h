@@ -41,6 +41,7 @@ class FixGPDFriction : public Fix {
   std::vector<gpd::FrictionLaw> laws;   // (ntypes+1)^2: the law of each type pair
   double contact_distance;    // for body pairs; <= 0 until init (default: lattice spacing)
   std::vector<int> body_pair;    // (ntypes+1)^2 flags, 1 for type pairs in contact as bodies
+  std::vector<int> body_type;    // ntypes+1 flags, 1 for types in a body pair
   bool use_bodies;
   int prescribed_bit;    // group whose motion is imposed (platens, a fixed slope): infinite mass
 
@@ -50,6 +51,7 @@ class FixGPDFriction : public Fix {
 
   int nmax;
   double **vf;          // predicted velocity v + dt f / m of local and ghost atoms (D values)
+  double **normal;      // outward surface normal of body particles (zero inside a body), sharpness
   double *mass_of;      // mass of local and ghost atoms
   double *ncontact;     // number of contacts of local and ghost atoms (sharing)
   double **fcontact;    // per-atom contact force (output)
@@ -59,6 +61,7 @@ class FixGPDFriction : public Fix {
   double nstick, nslip; // contacts sticking / slipping at the last step (each pair once)
 
   void grow();
+  template <int D> void surface_normals();
   template <int D> void apply(int pass, double &dwork, double &dstick, double &dslip);
 };
 

@@ -131,3 +131,87 @@ TEST(Contact, BlockOnAnInclineFollowsTheAnalyticalSolution)
     EXPECT_NEAR(x[1], 0.0, 1e-12);
   }
 }
+
+// eq. 28: two parallel faces touch along their common normal whatever the lateral offset, so a
+// particle sliding over a flat lattice surface does not climb over the particle below it
+TEST(BodyContact, ParallelFacesGiveTheFaceNormalAtAnyOffset)
+{
+  SurfacePoint<2> top, base;
+  top.a = Vec<2>(0.0, -1.0);    // bottom face of the upper body
+  base.a = Vec<2>(0.0, 1.0);
+  top.sharpness = base.sharpness = 0.57;
+  for (double offset : {0.0, 0.1, 0.37, 0.5, 0.74}) {
+    const Vec<2> r(offset, -1.0);    // from the upper particle to the lower one
+    const auto g = body_contact_geometry<2>(top, base, r);
+    EXPECT_TRUE(g.from_surfaces);
+    EXPECT_NEAR(g.n[0], 0.0, 1e-15);
+    EXPECT_NEAR(g.n[1], -1.0, 1e-15);
+    EXPECT_NEAR(g.gap, 1.0, 1e-15);
+    EXPECT_NEAR(g.lateral, offset, 1e-15);
+  }
+}
+
+// a corner (sharper) on a face touches along the face's normal; a lone particle (no normal)
+// on a face too; the pair is symmetric: seen from j the normal is the opposite
+TEST(BodyContact, TheFlatterSurfaceGivesTheNormal)
+{
+  SurfacePoint<3> corner, face, lone;
+  corner.a = Vec<3>(-1.0, -1.0, -1.0).normalized();
+  corner.sharpness = 0.87;
+  face.a = Vec<3>(0.0, 0.0, 1.0);
+  face.sharpness = 0.57;
+  const Vec<3> r(0.2, 0.1, -0.95);
+  for (const auto *p : {&corner, &lone}) {
+    const auto g = body_contact_geometry<3>(*p, face, r);
+    EXPECT_TRUE(g.from_surfaces);
+    EXPECT_NEAR((g.n - Vec<3>(0.0, 0.0, -1.0)).norm(), 0.0, 1e-15);
+    EXPECT_NEAR(g.gap, 0.95, 1e-15);
+    const auto h = body_contact_geometry<3>(face, *p, Vec<3>(-r));
+    EXPECT_NEAR((h.n + g.n).norm(), 0.0, 1e-15);
+    EXPECT_NEAR(h.gap, g.gap, 1e-15);
+  }
+}
+
+// no normal on either side, equally sharp non-parallel normals, or a normal that does not face
+// the partner: the line of centres
+TEST(BodyContact, FallsBackToTheLineOfCentres)
+{
+  SurfacePoint<2> none, a, b;
+  a.a = Vec<2>(1.0, 0.0);
+  b.a = Vec<2>(0.0, 1.0);
+  a.sharpness = b.sharpness = 0.6;
+  const Vec<2> r(0.6, -0.8);
+  for (const auto &pair : {std::make_pair(none, none), std::make_pair(a, b)}) {
+    const auto g = body_contact_geometry<2>(pair.first, pair.second, r);
+    EXPECT_FALSE(g.from_surfaces);
+    EXPECT_NEAR((g.n - r).norm(), 0.0, 1e-15);
+    EXPECT_NEAR(g.gap, 1.0, 1e-15);
+  }
+  SurfacePoint<2> up;    // points away from the partner below
+  up.a = Vec<2>(0.0, 1.0);
+  EXPECT_FALSE(body_contact_geometry<2>(up, none, Vec<2>(0.0, -1.0)).from_surfaces);
+}
+
+// s = sum (x_i - x_k) on a square lattice with support 3 dx: exactly the face normal from the
+// third particle of a face on, 45 deg at the corner, none inside
+TEST(BodyContact, SurfaceNormalOfALatticeBlock)
+{
+  auto point = [](int px, int py) {
+    SurfaceNormal<2> s;
+    for (int x = 0; x <= 10; ++x)
+      for (int y = 0; y <= 6; ++y) {
+        const Vec<2> d(px - x, py - y);
+        if (d.norm() > 0.0 && d.norm() < 3.0) s.add(d);
+      }
+    return s.point();
+  };
+  for (int px = 2; px <= 8; ++px) {
+    const auto p = point(px, 0);
+    EXPECT_NEAR((p.a - Vec<2>(0.0, -1.0)).norm(), 0.0, 1e-15);
+    EXPECT_NEAR(p.sharpness, point(5, 0).sharpness, 1e-15);
+  }
+  const auto c = point(0, 0);
+  EXPECT_NEAR((c.a - Vec<2>(-1.0, -1.0).normalized()).norm(), 0.0, 1e-15);
+  EXPECT_GT(c.sharpness, point(5, 0).sharpness);
+  EXPECT_FALSE(point(5, 3).defined());
+}

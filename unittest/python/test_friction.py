@@ -321,3 +321,61 @@ def test_closed_flaw_faces_do_not_interpenetrate(make_lmp, with_friction):
         assert smallest > body and smallest > 0.95
     else:
         assert smallest < 0.9    # nothing holds the faces: the rows close in
+
+
+# ----------------------------------------------------------------------------
+# stick-slip: examples/stick_slip (a block pulled through a spring at constant speed)
+# ----------------------------------------------------------------------------
+
+STICK_SLIP = gpdtest.REPO / "examples" / "stick_slip"
+
+
+def stick_slip(tmp_path, **variables):
+    """Run examples/stick_slip with -var overrides; return its analysis module, header, events
+    (spring force at slip, drop) and the spring force."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("stick_slip_plot", STICK_SLIP / "plot.py")
+    plot = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(plot)
+    variables.setdefault("tag", "run")
+    res = gpdtest.run_lmp(STICK_SLIP / "in.stick_slip", tmp_path, variables=variables, timeout=600)
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    head, h = plot.read(tmp_path / f"{variables['tag']}.txt")
+    force = h[:, 1]
+    ev = [(float(force[p]), float(force[p] - force[q])) for p, q in plot.events(force, plot.rigid_block_drop(head))]
+    return plot, head, ev
+
+
+def test_stick_slip_of_a_particle_is_the_spring_block_model(tmp_path):
+    """A single particle (no weakening) is the spring-block model: it slips at mu_s N and the
+    spring force falls by 2 sqrt(((mu_s - mu_k) N)^2 + (k v / omega)^2) (here 19 % above the
+    quasi-static 2 (mu_s - mu_k) N: the pull is fast for so light a block)."""
+    plot, head, ev = stick_slip(tmp_path, nx=1, ny=1, vc=0, settle=2000, steps=6000)
+    exact = plot.rigid_block_drop(head, quasi_static=False)
+    assert exact / plot.rigid_block_drop(head) > 1.1    # the test sees the pull speed
+    print(f"particle: {len(ev)} events, slip at {[round(f, 3) for f, _ in ev]} N, drops "
+          f"{[round(d, 3) for _, d in ev]} N, spring-block {exact:.3f} N")
+    assert len(ev) >= 3
+    for f, d in ev:
+        assert d == pytest.approx(exact, rel=1e-2)
+        # the spring force peaks after the onset of slip at mu_s N, at mu_k N + drop / 2
+        assert f == pytest.approx(head["mu_k"] * head["N"] + exact / 2, rel=1e-2)
+
+
+def test_stick_slip_of_a_bonded_block_drops_as_the_rigid_block(tmp_path):
+    """The example's bonded 20 x 2 block with velocity weakening (v_c 0.01 m/s): periodic
+    events whose force drop is within 10 % of the rigid block's 2 (mu_s - mu_k) N (issue 4) and
+    of the rigid block integrated with the same weakening law."""
+    plot, head, ev = stick_slip(tmp_path, steps=60000)
+    quasi = plot.rigid_block_drop(head)
+    weakening = plot.rigid_block_event(head, head["v_c"])
+    print(f"block 20 x 2: slip at {[round(f / (head['mu_s'] * head['N']), 4) for f, _ in ev]} mu_s N, "
+          f"drops {[f'{d / quasi - 1:+.2%}' for _, d in ev]} of 2 (mu_s - mu_k) N, "
+          f"{[f'{d / weakening - 1:+.2%}' for _, d in ev]} of the rigid block with weakening")
+    assert len(ev) >= 3
+    for f, d in ev:
+        assert d == pytest.approx(quasi, rel=0.1)
+        assert d == pytest.approx(weakening, rel=0.1)
+        assert f == pytest.approx(head["mu_s"] * head["N"], rel=0.05)
+

@@ -77,6 +77,94 @@ inline ContactForce<D> ideal_plastic_contact(const FrictionLaw &law, double m_re
   return c;
 }
 
+// Geometry of a contact between two bodies (theory §4, eqs. 28a-28c). The line of centres of
+// two particles tilts as one slides over the other, which makes a flat lattice surface bumpy
+// (the slide climbs over each particle below it), and the load that the stiff bodies share
+// among their contacts then depends on nanometres of that relief. A body pair therefore takes
+// its normal from the surfaces. Each particle has an outward unit normal a and a sharpness
+// c = |s| / sum |x_i - x_k| (s below; about 0.57 on a flat face of a square lattice with
+// h = 1.5 dx, 0.87 at a corner); a = 0 where none is defined (a lone particle, the inside of a
+// body, a row of particles):
+//   n = (a_i - a_j) / |a_i - a_j|   if a_i.a_j < -cos 5 deg (two parallel faces),
+//   n = a_i  or  n = -a_j           else, the normal of the flatter one (smaller c): a corner
+//                                   on a face touches along the face's normal           (eq. 28a)
+// with the normal gap g = (x_j - x_i).n and the lateral offset t = |r - g n| (eq. 28b); the pair
+// touches when g < d and t < 0.75 d (eq. 28c). Where neither gives a normal, the sharpness is
+// equal, or the normal does not face the partner, the line of centres is the normal and g = |r|.
+template <int D> struct BodyContactGeometry {
+  Vec<D> n = Vec<D>::Zero();    // unit normal from i to j
+  double gap = 0.0;             // normal gap between the particle centres
+  double lateral = 0.0;         // offset across the normal
+  bool from_surfaces = false;   // false: the line of centres
+};
+
+constexpr double kLateralReach = 0.75;         // in contact distances: a particle straddling two
+                                               // particles of the other surface touches both
+constexpr double kParallelFaces = 0.99619470;  // cos 5 deg
+
+template <int D> struct SurfacePoint {
+  Vec<D> a = Vec<D>::Zero();    // outward unit normal, zero if none
+  double sharpness = 0.0;       // c above; meaningful where a != 0
+  bool defined() const { return a.squaredNorm() > 0.25; }
+};
+
+template <int D>
+inline BodyContactGeometry<D> body_contact_geometry(const SurfacePoint<D> &p_i, const SurfacePoint<D> &p_j,
+                                                    const Vec<D> &r)
+{
+  BodyContactGeometry<D> g;
+  const double dist = r.norm();
+  const bool has_i = p_i.defined(), has_j = p_j.defined();
+  Vec<D> n = Vec<D>::Zero();
+  bool surfaces = true;
+  if (has_i && has_j && p_i.a.dot(p_j.a) < -kParallelFaces)
+    n = (p_i.a - p_j.a).normalized();
+  else if (has_i && (!has_j || p_i.sharpness < p_j.sharpness))
+    n = p_i.a;
+  else if (has_j && (!has_i || p_j.sharpness < p_i.sharpness))
+    n = -p_j.a;
+  else
+    surfaces = false;
+  if (surfaces) {
+    const double gap = r.dot(n);
+    if (gap > 0.5 * dist) {    // the normal faces the partner
+      g.n = n;
+      g.gap = gap;
+      g.lateral = (r - gap * n).norm();
+      g.from_surfaces = true;
+      return g;
+    }
+  }
+  g.n = r / dist;
+  g.gap = dist;
+  return g;
+}
+
+// Outward unit normal of a particle from the directions to its bonded neighbours in the
+// current configuration: s = sum_k (x_i - x_k) vanishes inside a body and points out of it at
+// a surface. No normal where |s| < 0.1 sum_k |x_i - x_k| (no surface, or a row of particles).
+template <int D> class SurfaceNormal {
+ public:
+  void add(const Vec<D> &x_i_minus_x_k)
+  {
+    s_ += x_i_minus_x_k;
+    total_ += x_i_minus_x_k.norm();
+  }
+  SurfacePoint<D> point() const
+  {
+    SurfacePoint<D> p;
+    const double len = s_.norm();
+    if (!(total_ > 0.0) || len < 0.1 * total_) return p;
+    p.a = s_ / len;
+    p.sharpness = len / total_;
+    return p;
+  }
+
+ private:
+  Vec<D> s_ = Vec<D>::Zero();
+  double total_ = 0.0;
+};
+
 }    // namespace gpd
 
 #endif
