@@ -18,6 +18,7 @@
 #include "force.h"
 #include "group.h"
 #include "memory.h"
+#include "modify.h"
 #include "update.h"
 
 #include <algorithm>
@@ -33,7 +34,7 @@ using namespace FixConst;
 
 FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), weibull(false), weibull_m(0.0), weibull_seed(0),
-    force_a(false), softening(false), gf_override(-1.0), comm_area(false), cone_auto(true), cone(0.0), smooth(false),
+    force_a(false), softening(false), gf_override(-1.0), comm_area(false), cone_auto(true), cone(0.0), smooth(false), contact(true),
     flaws_applied(false), pair(nullptr), bonds(nullptr), nmax(0), sigma(nullptr),
     damage(nullptr), ndamage(0)
 {
@@ -71,6 +72,10 @@ FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
       need(1, "a value");
       gf_override = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(gf_override > 0.0)) error->all(FLERR, "fix gpd/damage: G_f must be > 0 (got {})", arg[iarg + 1]);
+      iarg += 2;
+    } else if (key == "contact") {
+      need(1, "yes or no");
+      contact = utils::logical(FLERR, arg[iarg + 1], false, lmp) == 1;
       iarg += 2;
     } else if (key == "smooth") {
       need(1, "yes or no");
@@ -143,8 +148,8 @@ FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else {
       error->all(FLERR,
-                 "fix gpd/damage: unknown keyword '{}'; known: every, law, G_f, cone, smooth, weibull, "
-                 "flaw, type, sigma_t, sigma_c, m_b, s, a, force_a",
+                 "fix gpd/damage: unknown keyword '{}'; known: every, law, G_f, cone, smooth, contact, "
+                 "weibull, flaw, type, sigma_t, sigma_c, m_b, s, a, force_a",
                  key);
     }
   }
@@ -164,8 +169,22 @@ FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
   atom->add_callback(Atom::GROW);
 }
 
+/* ----------------------------------------------------------------------
+   contact yes: frictionless contact on the broken bonds and flaw pairs, so that crack and
+   flaw faces do not pass through each other without a fix gpd/friction (which then takes
+   over: the automatic one stays idle while another gpd/friction fix exists)
+------------------------------------------------------------------------- */
+
+void FixGPDDamage::post_constructor()
+{
+  if (!contact) return;
+  contact_id = std::string(id) + "_CONTACT";
+  modify->add_fix(fmt::format("{} {} gpd/friction mu_k 0 automatic {}", contact_id, group->names[igroup], id));
+}
+
 FixGPDDamage::~FixGPDDamage()
 {
+  if (!contact_id.empty() && modify->get_fix_by_id(contact_id)) modify->delete_fix(contact_id);
   atom->delete_callback(id, Atom::GROW);
   memory->destroy(sigma);
   memory->destroy(damage);

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -21,6 +22,9 @@ class FixGPDDamage : public Fix {
   FixGPDDamage(class LAMMPS *, int, char **);
   ~FixGPDDamage() override;
   int setmask() override;
+  void post_constructor() override;
+  // broken bonds and flaw pairs so far (global): none means no contact candidates
+  double broken_pairs() const { return nbroken[0] + nbroken[1] + nbroken[2]; }
   void init() override;
   void setup_pre_force(int) override;
   void pre_force(int) override {}
@@ -64,6 +68,8 @@ class FixGPDDamage : public Fix {
   bool cone_auto;
   double cone;           // half-angle of the planes a bond stands for, radians (eq. 22b)
   bool smooth;           // judge bonds by the kernel-averaged stress (eq. 21a)
+  bool contact;          // add a frictionless fix gpd/friction on the broken bonds (contact_id)
+  std::string contact_id;
   std::vector<double> smoothed;    // work array, 6 per local atom
   bool flaws_applied;
 

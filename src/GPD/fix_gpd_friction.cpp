@@ -7,6 +7,7 @@
 #include "fix_gpd_friction.h"
 
 #include "fix_gpd_bonds.h"
+#include "fix_gpd_damage.h"
 #include "pair_gpd_bond.h"
 
 #include "atom.h"
@@ -17,6 +18,7 @@
 #include "group.h"
 #include "lattice.h"
 #include "memory.h"
+#include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "update.h"
@@ -39,7 +41,7 @@ constexpr double kTouch = 1.0 + 1.0e-3;
 FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), contact_distance(0.0), use_bodies(false), prescribed_bit(0), pair(nullptr), bonds(nullptr),
     list(nullptr), nmax(0), vf(nullptr), normal(nullptr), mass_of(nullptr), ncontact(nullptr), fcontact(nullptr),
-    comm_mode(COMM_PREDICTED), work(0.0), nstick(0.0), nslip(0.0)
+    comm_mode(COMM_PREDICTED), damage(nullptr), idle(false), work(0.0), nstick(0.0), nslip(0.0)
 {
   if (narg < 5 || strcmp(arg[3], "mu_k") != 0)
     error->all(FLERR, "fix gpd/friction: syntax is 'fix ID group gpd/friction mu_k M [mu_s S] "
@@ -99,6 +101,10 @@ FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
       const int g = group->find(arg[iarg + 1]);
       if (g < 0) error->all(FLERR, "fix gpd/friction: prescribed group {} does not exist", arg[iarg + 1]);
       prescribed_bit = group->bitmask[g];
+      iarg += 2;
+    } else if (key == "automatic") {
+      // internal: the contact that fix gpd/damage ID adds (contact yes); not for input scripts
+      automatic_of = arg[iarg + 1];
       iarg += 2;
     } else if (key == "overlap") {
       law.overlap_rate = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
@@ -192,6 +198,31 @@ void FixGPDFriction::init()
   }
   if (strcmp(update->integrate_style, "verlet") != 0)
     error->all(FLERR, "fix gpd/friction requires run_style verlet");
+  // the contact stops the motion predicted from the forces known when it runs: a fix that
+  // changes forces later in the step makes it inexact
+  if (!automatic() && comm->me == 0) {
+    bool after = false;
+    for (int m = 0; m < modify->nfix; m++) {
+      Fix *other = modify->fix[m];
+      if (other == this) {
+        after = true;
+        continue;
+      }
+      const auto *fr = dynamic_cast<FixGPDFriction *>(other);
+      if (after && (modify->fmask[m] & POST_FORCE) && !(fr && fr->automatic()))
+        error->warning(FLERR,
+                       "fix gpd/friction {}: fix {} ({}) changes forces after it, which the contact "
+                       "does not see; define fix gpd/friction after the fixes that set or add forces",
+                       id, other->id, other->style);
+    }
+  }
+  damage = nullptr;
+  idle = false;
+  if (!automatic_of.empty()) {
+    damage = dynamic_cast<FixGPDDamage *>(modify->get_fix_by_id(automatic_of));
+    for (const Fix *other : modify->get_fix_by_style("^gpd/friction"))
+      if (other != this && !static_cast<const FixGPDFriction *>(other)->automatic()) idle = true;
+  }
 }
 
 void FixGPDFriction::init_list(int, NeighList *ptr)
@@ -207,6 +238,12 @@ void FixGPDFriction::setup(int vflag)
 void FixGPDFriction::post_force(int)
 {
   if (!bonds || !bonds->created() || !pair->state_valid()) return;
+  // the automatic contact of fix gpd/damage: idle before the first broken bond or flaw pair,
+  // and while a fix gpd/friction of the input handles the contacts
+  if (idle || (damage && damage->broken_pairs() == 0.0)) {
+    nstick = nslip = 0.0;
+    return;
+  }
   grow();
   const int nlocal = atom->nlocal;
   const int dim = domain->dimension;

@@ -9,6 +9,7 @@
 
 #include "contact.h"
 
+#include <string>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -30,6 +31,7 @@ class FixGPDFriction : public Fix {
   void write_restart(FILE *) override;
   void restart(char *) override;
   double memory_usage() override;
+  bool automatic() const { return !automatic_of.empty(); }
 
  private:
   struct TypeCoeff {
@@ -56,6 +58,9 @@ class FixGPDFriction : public Fix {
   double *ncontact;     // number of contacts of local and ghost atoms (sharing)
   double **fcontact;    // per-atom contact force (output)
   int comm_mode;
+  std::string automatic_of;       // ID of the fix gpd/damage this contact belongs to, if any
+  class FixGPDDamage *damage;     // that fix (automatic contact only)
+  bool idle;                      // automatic contact while another gpd/friction fix exists
 
   double work;          // frictional work dissipated (all steps)
   double nstick, nslip; // contacts sticking / slipping at the last step (each pair once)

@@ -681,6 +681,7 @@ def test_error_fracture_energy_not_positive(make_lmp):
     ("cone 95", r"cone must be auto or an angle in \[0, 90\] degrees \(got 95\)"),
     ("cone -1", r"cone must be auto or an angle in \[0, 90\] degrees"),
     ("smooth maybe", r"Expected boolean parameter"),
+    ("contact maybe", r"Expected boolean parameter"),
     ("type 3 sigma_c 1e6", r"Numeric index 3 is out of bounds"),
     ("weibull 0 12", r"Weibull modulus must be > 0"),
     ("weibull 6 0", r"Weibull seed must be a positive integer"),

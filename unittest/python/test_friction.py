@@ -261,8 +261,11 @@ run 0
     gpdtest.expect_error(make_lmp, text, r"fix gpd/friction requires pair_style gpd/bond")
 
 
-def closed_flaw(with_friction):
-    fr = "fix fr all gpd/friction mu_k 0.5 prescribed grips\n" if with_friction else ""
+def closed_flaw(contact):
+    """contact: 'friction' (fix gpd/friction), 'damage' (the automatic frictionless contact of
+    fix gpd/damage) or 'none' (contact no)."""
+    fr = "fix fr all gpd/friction mu_k 0.5 prescribed grips\n" if contact == "friction" else ""
+    no = " contact no" if contact == "none" else ""
     return f"""units si
 dimension 2
 boundary s s p
@@ -280,7 +283,7 @@ region bot block INF INF INF 1.5 INF INF
 group top region top
 group bot region bot
 group grips union top bot
-fix dmg all gpd/damage flaw -0.0005 0.0045 0.0105 0.0045 sigma_c 1e12 sigma_t 1e12
+fix dmg all gpd/damage flaw -0.0005 0.0045 0.0105 0.0045 sigma_c 1e12 sigma_t 1e12{no}
 velocity top set 0 -0.25 0 units box
 velocity bot set 0 0.25 0 units box
 fix nve all nve
@@ -290,15 +293,17 @@ run 8000
 """
 
 
-@pytest.mark.parametrize("with_friction", [True, False])
-def test_closed_flaw_faces_do_not_interpenetrate(make_lmp, with_friction):
+@pytest.mark.parametrize("contact", ["friction", "damage", "none"])
+def test_closed_flaw_faces_do_not_interpenetrate(make_lmp, contact):
     """A flaw cuts the block into two halves that are pressed together (the grips close by
     0.2 mm, 2 % of the height). The faces are the rows at y = 4 dx and 5 dx: with the contact
     of fix gpd/friction a broken bond is in contact when shorter than in the reference state,
-    so the faces stay one spacing apart while the body compresses; without it nothing holds
-    them and the rows close in (the check that the test can fail)."""
+    so the faces stay one spacing apart while the body compresses. Without a friction fix the
+    damage fix adds the same contact without friction (its default 'contact yes'); with
+    'contact no' nothing holds the faces and the rows close in (the check that the test can
+    fail)."""
     lmp = make_lmp()
-    lmp.commands_string(closed_flaw(with_friction))
+    lmp.commands_string(closed_flaw(contact))
     x = gpdtest.atom_array(lmp, "x")
     col = {}
     # reference sites from the lattice: the halves only moved vertically by < 0.3 dx
@@ -312,15 +317,35 @@ def test_closed_flaw_faces_do_not_interpenetrate(make_lmp, with_friction):
         body_gap.extend(ys[k + 1] - ys[k] for k in range(2, 8) if k != 4)
     smallest = min(flaw_gap) / DX
     body = min(body_gap) / DX
-    print(f"friction {with_friction}: smallest gap across the flaw {smallest:.4f} dx, "
+    print(f"contact {contact}: smallest gap across the flaw {smallest:.4f} dx, "
           f"in the compressed body {body:.4f} dx")
-    if with_friction:
+    if contact != "none":
         # the halves carry the load through the closed flaw: the body is compressed, and the
         # contact (eq. 25) keeps the faces closer to their reference distance than the rock
         assert body < 0.99
         assert smallest > body and smallest > 0.95
     else:
         assert smallest < 0.9    # nothing holds the faces: the rows close in
+
+
+def test_automatic_contact_gives_way_to_the_friction_fix(make_lmp, tmp_path):
+    """The frictionless contact that fix gpd/damage adds (fix dmg_CONTACT) is idle while the
+    input has its own fix gpd/friction: the closed flaw's contacts are counted by the friction
+    fix only. 'unfix dmg' removes it with the damage fix, and the friction fix warns about a
+    force-changing fix defined after it."""
+    lmp = make_lmp(log=tmp_path / "log.lammps")
+    text = closed_flaw("friction").replace("run 8000", "fix late grips setforce 0 0 0\nrun 2000")
+    lmp.commands_string(text)
+    own = lmp.extract_fix("fr", 0, 1, 1) + lmp.extract_fix("fr", 0, 1, 2)
+    auto = lmp.extract_fix("dmg_CONTACT", 0, 1, 1) + lmp.extract_fix("dmg_CONTACT", 0, 1, 2)
+    print(f"contacts: fix gpd/friction {own:.0f}, automatic {auto:.0f}")
+    assert own > 0 and auto == 0
+    lmp.command("unfix dmg")
+    with pytest.raises(Exception, match="ERROR"):    # went with its damage fix
+        lmp.command("unfix dmg_CONTACT")
+    lmp.command("run 10")
+    log = gpdtest.log_text(tmp_path / "log.lammps")
+    assert re.search(r"WARNING: fix gpd/friction fr: fix late \(setforce\) changes forces after it", log)
 
 
 # ----------------------------------------------------------------------------
