@@ -1,9 +1,11 @@
 """Sweep the slope angle and mu_k of examples/incline against the rigid block.
 
-    python sweep.py [--np 1]     # 15 runs of in.incline, ~1 min on 2 cores; writes incline.png, sweep.txt
+    python sweep.py [--jobs 2]     # 30 runs of in.incline, ~1 min on 2 cores; writes incline.png, sweep.txt
 
-For each mu_k (mu_s = mu_k + 0.1) the displacement after 2 ms at angles from 10 to 45 deg,
-against x = g (sin - mu_k cos) t^2 / 2 for tan(theta) > mu_s and 0 otherwise.
+For each mu_k (mu_s = mu_k + 0.1) the displacement after 2 ms at angles from 10 to 40 deg,
+without velocity weakening against x = g (sin - mu_k cos) t^2 / 2 for tan(theta) > mu_s and 0
+otherwise, and with weakening (v_c = 2 mm/s) against the rigid block integrated with the same
+law mu(v) = mu_k + (mu_s - mu_k) exp(-v / v_c).
 """
 
 import argparse
@@ -18,18 +20,36 @@ import numpy as np
 
 HERE = pathlib.Path(__file__).resolve().parent
 BIN = pathlib.Path(sys.executable).parent
+G = 9.81
 MU_K = (0.2, 0.3, 0.4)
 THETA = (10.0, 20.0, 25.0, 30.0, 40.0)
+VC = (0.0, 0.002)
+BLOCK = 0.011    # block length (m), for the drift
 
 
-def run(theta, mu_k, outdir):
-    tag = f"th{theta:g}_mu{mu_k:g}"
+def run(theta, mu_k, vc, outdir):
+    tag = f"th{theta:g}_mu{mu_k:g}_vc{vc:g}"
     cmd = [str(BIN / "lmp"), "-in", str(HERE / "in.incline"), "-log", f"log.{tag}", "-screen", "none",
            "-var", "theta", str(theta), "-var", "mu_k", str(mu_k), "-var", "mu_s", str(mu_k + 0.1),
-           "-var", "tag", tag]
+           "-var", "vc", str(vc), "-var", "tag", tag]
     subprocess.run(cmd, cwd=outdir, check=True)
-    h = np.loadtxt(outdir / f"{tag}.txt")
-    return theta, mu_k, h
+    return np.loadtxt(outdir / f"{tag}.txt")
+
+
+def rigid_block(theta, mu_k, mu_s, vc, t_end, steps=20000):
+    """Displacement of a rigid block released at rest on the slope at t_end."""
+    th = math.radians(theta)
+    if math.tan(th) <= mu_s:
+        return 0.0
+    if vc <= 0.0:
+        return 0.5 * G * (math.sin(th) - mu_k * math.cos(th)) * t_end**2
+    dt, x, v = t_end / steps, 0.0, 0.0
+    for _ in range(steps):    # midpoint rule for v' = g (sin - mu(v) cos)
+        acc = lambda u: G * (math.sin(th) - (mu_k + (mu_s - mu_k) * math.exp(-u / vc)) * math.cos(th))
+        vm = v + 0.5 * dt * acc(v)
+        x += dt * vm
+        v += dt * acc(vm)
+    return x
 
 
 def main():
@@ -38,14 +58,18 @@ def main():
     args = ap.parse_args()
     outdir = HERE / "sweep"
     outdir.mkdir(exist_ok=True)
+    cases = [(t, m, vc) for vc in VC for m in MU_K for t in THETA]
     with ThreadPoolExecutor(args.jobs) as pool:
-        results = list(pool.map(lambda p: run(*p, outdir), [(t, m) for m in MU_K for t in THETA]))
+        runs = list(pool.map(lambda c: run(*c, outdir), cases))
 
-    lines = ["# theta(deg) mu_k mu_s x_gpd(m) x_rigid(m) error"]
-    for theta, mu_k, h in results:
-        x, rigid = h[-1, 1], h[-1, 2]
-        err = f"{x / rigid - 1:+.3%}" if rigid > 0 else f"at rest: |x| = {abs(x):.2e} m = {abs(x) / 0.011:.1e} of the block"
-        lines.append(f"{theta:g} {mu_k:g} {mu_k + 0.1:g} {x:.6e} {rigid:.6e} {err}")
+    lines = ["# theta(deg) mu_k mu_s v_c(m/s) x_gpd(m) x_rigid(m) error"]
+    results = []
+    for (theta, mu_k, vc), h in zip(cases, runs):
+        t_end, x = h[-1, 0], h[-1, 1]
+        rigid = rigid_block(theta, mu_k, mu_k + 0.1, vc, t_end)
+        results.append((theta, mu_k, vc, x, rigid))
+        err = f"{x / rigid - 1:+.3%}" if rigid > 0 else f"at rest: drift {abs(x) / BLOCK:.1e} of the block"
+        lines.append(f"{theta:g} {mu_k:g} {mu_k + 0.1:g} {vc:g} {x:.6e} {rigid:.6e} {err}")
     (HERE / "sweep.txt").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
@@ -53,28 +77,19 @@ def main():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
-    fine = np.linspace(5.0, 45.0, 400)
-    t_end = results[0][2][-1, 0]
-    for color, mu_k in zip(("tab:blue", "tab:orange", "tab:green"), MU_K):
-        th = np.radians(fine)
-        a = 9.81 * (np.sin(th) - mu_k * np.cos(th)) * (np.tan(th) > mu_k + 0.1)
-        ax.plot(fine, 0.5 * a * t_end**2 * 1e6, "-", color=color, lw=1,
-                label=rf"rigid block, $\mu_k$ {mu_k:g}, $\mu_s$ {mu_k + 0.1:g}")
-        pts = [(t, h[-1, 1]) for t, m, h in results if m == mu_k]
-        ax.plot([p[0] for p in pts], [p[1] * 1e6 for p in pts], "o", color=color, mfc="none")
-    ax.set_xlabel(r"slope angle $\theta$ (deg)")
-    ax.set_ylabel(f"displacement after {t_end * 1e3:g} ms (µm)")
-    ax.legend(fontsize=8, title="lines: rigid block; circles: GPD", title_fontsize=8)
-    for theta, mu_k, h in results:
-        if mu_k == 0.3 and theta in (30.0, 40.0):
-            bx.plot(h[:, 0] * 1e3, h[:, 1] * 1e6, "k-", lw=1)
-            bx.plot(h[::10, 0] * 1e3, h[::10, 2] * 1e6, "r.", ms=4)
-            bx.annotate(rf"$\theta$ {theta:g}", (h[-1, 0] * 1e3, h[-1, 1] * 1e6), fontsize=8,
-                        ha="right", va="bottom")
-    bx.set_xlabel("time (ms)")
-    bx.set_ylabel("displacement (µm)")
-    bx.set_title(r"$\mu_k$ 0.3: GPD (line) and rigid block (dots)", fontsize=9)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+    fine = np.linspace(5.0, 42.0, 150)
+    t_end = runs[0][-1, 0]
+    for ax, vc in zip(axes, VC):
+        for color, mu_k in zip(("tab:blue", "tab:orange", "tab:green"), MU_K):
+            ref = [rigid_block(t, mu_k, mu_k + 0.1, vc, t_end, steps=2000) * 1e6 for t in fine]
+            ax.plot(fine, ref, "-", color=color, lw=1, label=rf"$\mu_k$ {mu_k:g}, $\mu_s$ {mu_k + 0.1:g}")
+            pts = [(t, x) for t, m, v, x, _ in results if m == mu_k and v == vc]
+            ax.plot([p[0] for p in pts], [p[1] * 1e6 for p in pts], "o", color=color, mfc="none")
+        ax.set_xlabel(r"slope angle $\theta$ (deg)")
+        ax.set_title("no velocity weakening" if vc <= 0 else f"weakening $v_c$ = {vc * 1e3:g} mm/s", fontsize=9)
+    axes[0].set_ylabel(f"displacement after {t_end * 1e3:g} ms (µm)")
+    axes[0].legend(fontsize=8, title="lines: rigid block; circles: GPD", title_fontsize=8)
     fig.tight_layout()
     fig.savefig(HERE / "incline.png", dpi=130)
     print("wrote", HERE / "incline.png")

@@ -11,6 +11,7 @@ mu_k N x with N = m g cos(theta).
 import math
 import re
 
+import numpy as np
 import pytest
 
 import gpdtest
@@ -404,3 +405,41 @@ def test_stick_slip_of_a_bonded_block_drops_as_the_rigid_block(tmp_path):
         assert d == pytest.approx(weakening, rel=0.1)
         assert f == pytest.approx(head["mu_s"] * head["N"], rel=0.05)
 
+
+
+# ----------------------------------------------------------------------------
+# incline with velocity weakening: examples/incline
+# ----------------------------------------------------------------------------
+
+def incline_example(tmp_path, **variables):
+    variables.setdefault("tag", "run")
+    res = gpdtest.run_lmp(gpdtest.REPO / "examples" / "incline" / "in.incline", tmp_path,
+                          variables=variables, timeout=600)
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    h = np.loadtxt(tmp_path / f"{variables['tag']}.txt")
+    return h[-1, 0], h[-1, 1]
+
+
+def test_weakening_block_holds_between_mu_k_and_mu_s(tmp_path):
+    """tan(20 deg) = 0.36 lies between mu_k 0.3 and mu_s 0.4: with velocity weakening the
+    contacts that the overturning moment of the weight unloads creep at nearly mu_s and the
+    block stays at rest (without weakening it slides at mu_k: doc/validation.rst)."""
+    _, x = incline_example(tmp_path, theta=20, vc=0.002)
+    print(f"weakening 2 mm/s, theta 20: drift {abs(x) / 0.011:.2e} of the block")
+    assert abs(x) < 1e-6 * 0.011
+
+
+def test_weakening_block_slides_as_the_rigid_block_with_that_law(tmp_path):
+    """At 30 deg the block slides as a rigid block with the same law mu(v), integrated."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("incline_sweep", gpdtest.REPO / "examples" / "incline" / "sweep.py")
+    sweep = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(sweep)
+    t, x = incline_example(tmp_path, theta=30, vc=0.002)
+    rigid = sweep.rigid_block(30.0, 0.3, 0.4, 0.002, t)
+    plain = sweep.rigid_block(30.0, 0.3, 0.4, 0.0, t)
+    print(f"weakening 2 mm/s, theta 30: x {x:.6e}, rigid block with the law {rigid:.6e} "
+          f"({x / rigid - 1:+.3%}); with mu_k only {plain:.6e}")
+    assert plain / rigid > 1.1    # the law matters here
+    assert x == pytest.approx(rigid, rel=1e-2)
