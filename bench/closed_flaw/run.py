@@ -59,9 +59,11 @@ def run_case(beta, mu):
 def wing_initiation(dump, beta, r_lo=1.5e-3, r_hi=4e-3):
     """Crack initiation: the first snapshot in which new damage (D above its value after the
     flaw was cut) reaches r_lo = 3 dx from a flaw tip, ahead of the tip or to its side (not
-    back along the flaw). The wing angle is that between the flaw plane and the line from the
-    tip to the mean position of that damage (r_lo < r < r_hi), averaged over the tips that
-    have it. Returns (step, angle in degrees)."""
+    back along the flaw). Wing angle: in the first snapshot in which new damage reaches r_hi
+    = 8 dx from a tip, the direction of the line through the tip that fits the newly damaged
+    particles between 2 dx and r_hi (principal axis of their positions relative to the tip,
+    weighted by the damage increment), against the flaw plane, averaged over the tips that
+    have such a crack. Returns (initiation step, angle in degrees)."""
     snaps = read_dump(dump)
     c0 = snaps[0][2]
     d0 = c0["f_dmg"]
@@ -69,25 +71,32 @@ def wing_initiation(dump, beta, r_lo=1.5e-3, r_hi=4e-3):
     yc = 0.5 * (c0["y"].min() + c0["y"].max()) + 0.25 * DX
     b = math.radians(beta)
     u = np.array([math.sin(b), math.cos(b)])          # along the flaw
+    tips = [np.array([xc, yc]) + sgn * 0.5 * LENGTH * u for sgn in (+1, -1)]
+
+    def new_damage(c, sgn, r_min, r_max):
+        p = np.c_[c["x"], c["y"]] - tips[0 if sgn > 0 else 1]
+        r = np.hypot(p[:, 0], p[:, 1])
+        inc = c["f_dmg"] - d0
+        sel = (inc > 1e-12) & (r > r_min) & (r < r_max) & (p @ (sgn * u) > -0.5 * r_lo)
+        return p[sel], inc[sel]
+
+    init_step = None
     for step, _, c in snaps:
-        new = c["f_dmg"] > d0 + 1e-12
-        if not new.any():
+        if init_step is None and any(len(new_damage(c, sgn, r_lo, r_hi)[0]) for sgn in (+1, -1)):
+            init_step = int(step)
+        if init_step is None:
             continue
         angles = []
         for sgn in (+1, -1):
-            tip = np.array([xc, yc]) + sgn * 0.5 * LENGTH * u
-            p = np.c_[c["x"], c["y"]] - tip
-            r = np.hypot(p[:, 0], p[:, 1])
-            along = p @ (sgn * u)
-            sel = new & (r > r_lo) & (r < r_hi) & (along > -0.5 * r_lo)
-            if sel.sum() == 0:
+            if not len(new_damage(c, sgn, r_hi - DX, r_hi + DX)[0]):
                 continue
-            d = p[sel].mean(axis=0)
-            d /= np.linalg.norm(d)
+            p, w = new_damage(c, sgn, 2 * DX, r_hi)
+            m = (w[:, None, None] * p[:, :, None] * p[:, None, :]).sum(axis=0)
+            d = np.linalg.eigh(m)[1][:, -1]
             angles.append(math.degrees(math.acos(np.clip(abs(d @ u), 0.0, 1.0))))
         if angles:
-            return int(step), float(np.mean(angles))
-    return None, float("nan")
+            return init_step, float(np.mean(angles))
+    return init_step, float("nan")
 
 
 def gmw(beta, mu):
@@ -122,7 +131,9 @@ def report(res, tau_c):
     lines = ["# Closed frictional flaw: crack initiation against Griffith-McClintock-Walsh", "",
              f"Granite, 20 x 40 mm, dx 0.5 mm, flaw 8 mm, strain rate 20/s; tau_c fitted = {tau_c / 1e6:.2f} MPa.", "",
              "Initiation: the applied stress when new damage first reaches 3 dx (1.5 mm) from a flaw tip;",
-             "first break: the applied stress at the first broken bond (at a tip, resolution dependent).", "",
+             "first break: the applied stress at the first broken bond (at a tip, resolution dependent);",
+             "wing angle: the line through a tip fitted to the new damage 2-8 dx from it, when it first",
+             "reaches 8 dx, against the flaw plane (both tips averaged).", "",
              "| beta (deg) | mu | initiation (MPa) | GMW (MPa) | ratio | first break (MPa) | peak (MPa) | wing angle to flaw (deg) |",
              "|---|---|---|---|---|---|---|---|"]
     fig, ax = plt.subplots(figsize=(5.5, 3.8))
