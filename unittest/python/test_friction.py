@@ -443,3 +443,58 @@ def test_weakening_block_slides_as_the_rigid_block_with_that_law(tmp_path):
           f"({x / rigid - 1:+.3%}); with mu_k only {plain:.6e}")
     assert plain / rigid > 1.1    # the law matters here
     assert x == pytest.approx(rigid, rel=1e-2)
+
+
+# ----------------------------------------------------------------------------
+# 3D: a bonded cube on a bonded plate (surface normals of body contacts in 3D, eq. 28)
+# ----------------------------------------------------------------------------
+
+def incline_3d(theta_deg, steps):
+    return f"""units si
+dimension 3
+boundary s s s
+atom_modify map array
+comm_modify vel yes
+lattice sc {DX}
+region box block -2 22 -2 14 -1 10
+create_box 2 box
+region slope block 0 20 0 12 0 1.5
+region blk block 6 11 3 8 2 4.5
+create_atoms 1 region slope
+create_atoms 2 region blk
+mass * 2.65e-6
+pair_style gpd/bond 1.5e-3 viscosity 1.0
+pair_coeff * * rock.gpd granite granite
+pair_coeff 1 2 none
+group slope type 1
+group block type 2
+variable th equal {theta_deg}*PI/180
+fix g block gravity {G} vector $(sin(v_th)) 0 $(-cos(v_th))
+fix nve all nve
+fix hold slope setforce 0 0 0
+fix fr all gpd/friction mu_k {MU_K} mu_s {MU_S} bodies 1 2 prescribed slope
+compute xc block com
+variable x equal c_xc[1]
+variable w equal f_fr[1]
+timestep {DT}
+run 0
+variable x0 equal $x
+run {steps}
+variable dx equal $x-${{x0}}
+"""
+
+
+@pytest.mark.parametrize("theta", [15.0, 30.0])
+def test_block_3d_on_a_plate(make_lmp, theta):
+    """A 6 x 6 x 3 bonded cube on a 21 x 13 x 2 plate (contact through its 36 bottom
+    particles, internal damping as in the damped 2D tests): at 15 deg at rest, at 30 deg x(t)
+    of the rigid block within 1 %."""
+    steps = 10000
+    dx, _ = run(make_lmp, incline_3d(theta, steps))
+    x = analytical(theta, steps * DT)
+    if x == 0.0:
+        print(f"3D cube, theta {theta:g}: drift {abs(dx) / 0.006:.2e} of its size")
+        assert abs(dx) < 1e-6 * 0.006
+    else:
+        print(f"3D cube, theta {theta:g}: x = {dx:.6e}, analytical {x:.6e}, error {dx / x - 1:+.3%}")
+        assert dx == pytest.approx(x, rel=1e-2)
