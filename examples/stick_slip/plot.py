@@ -2,11 +2,12 @@
 
     python plot.py [stick_slip.txt]      # writes stick_slip.png, prints the events
 
-A rigid block of weight N pulled through a spring of stiffness k at speed v starts to slip at
-mu_s N and then oscillates about mu_k N (doc/theory.rst, eq. 28): the spring force falls by
-2 A, A = sqrt(((mu_s - mu_k) N)^2 + (k v / omega)^2), omega = sqrt(k / M), and the block sticks
-again at (2 mu_k - mu_s) N + ... ; for k v / omega << (mu_s - mu_k) N the drop is
-2 (mu_s - mu_k) N, the quasi-static rigid-block value.
+A rigid block of weight N and mass M pulled through a spring of stiffness k at speed v starts
+to slip at mu_s N and then oscillates about mu_k N (doc/theory.rst §4.3, eq. 29): the spring
+force falls by 2 A, A = sqrt(((mu_s - mu_k) N)^2 + (k v / omega)^2), omega = sqrt(k / M), and
+the block sticks again when the spring force is back up at (2 mu_k - mu_s) N; for
+k v / omega << (mu_s - mu_k) N the drop is 2 (mu_s - mu_k) N, the quasi-static rigid-block value.
+With velocity weakening the rigid block is integrated with the same law (rigid_block_event).
 """
 
 import math
