@@ -220,8 +220,15 @@ void FixGPDFriction::init()
   idle = false;
   if (!automatic_of.empty()) {
     damage = dynamic_cast<FixGPDDamage *>(modify->get_fix_by_id(automatic_of));
+    if (!damage)
+      error->all(FLERR,
+                 "fix gpd/friction: keyword automatic is internal to fix gpd/damage ({} is not a "
+                 "gpd/damage fix); remove it",
+                 automatic_of);
     for (const Fix *other : modify->get_fix_by_style("^gpd/friction"))
       if (other != this && !static_cast<const FixGPDFriction *>(other)->automatic()) idle = true;
+    if (idle)
+      for (int i = 0; i < nmax; i++) fcontact[i][0] = fcontact[i][1] = fcontact[i][2] = 0.0;
   }
 }
 
@@ -284,7 +291,9 @@ void FixGPDFriction::post_force(int)
 }
 
 /* ----------------------------------------------------------------------
-   outward surface normals of the particles of body types (eq. 28a), from their intact bonds
+   outward surface normals (eq. 28a), from their intact bonds, of the particles of body types
+   that have a particle of another body within reach (the only ones whose normal is used;
+   the pair is within reach from both sides, so both ends have their normal)
 ------------------------------------------------------------------------- */
 
 template <int D> void FixGPDFriction::surface_normals()
@@ -292,9 +301,23 @@ template <int D> void FixGPDFriction::surface_normals()
   const int nlocal = atom->nlocal;
   double **x = atom->x;
   const int *type = atom->type;
+  const int ntypes = atom->ntypes;
+  const double touch = kTouch * contact_distance;
+  const double reachsq = touch * touch * (1.0 + gpd::kLateralReach * gpd::kLateralReach);
   for (int i = 0; i < nlocal; i++) {
     gpd::SurfaceNormal<D> s;
-    if (body_type[type[i]] && (atom->mask[i] & groupbit)) {
+    bool near = false;
+    if (body_type[type[i]] && (atom->mask[i] & groupbit) && list) {
+      const int *jlist = list->firstneigh[i];
+      for (int jj = 0; jj < list->numneigh[i] && !near; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        if (!body_pair[type[i] * (ntypes + 1) + type[j]]) continue;
+        double rsq = 0.0;
+        for (int c = 0; c < D; c++) rsq += (x[j][c] - x[i][c]) * (x[j][c] - x[i][c]);
+        near = rsq < reachsq;
+      }
+    }
+    if (near) {
       for (int k = 0; k < bonds->npartner[i]; k++) {
         if (bonds->omega[i][k] == 0.0) continue;
         const int j = pair->partner_index(i, k);
@@ -398,16 +421,16 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
         const int j = jlist[jj] & NEIGHMASK;
         if (!body_pair[type[i] * (ntypes + 1) + type[j]] || !(mask[j] & groupbit)) continue;
         Vec r;
+        for (int d = 0; d < D; d++) r[d] = x[j][d] - x[i][d];
+        const double rsq = r.squaredNorm();
+        if (!(rsq < reachsq && rsq > 0.0)) continue;
         gpd::SurfacePoint<D> p_i, p_j;
         for (int d = 0; d < D; d++) {
-          r[d] = x[j][d] - x[i][d];
           p_i.a[d] = normal[i][d];
           p_j.a[d] = normal[j][d];
         }
         p_i.sharpness = normal[i][3];
         p_j.sharpness = normal[j][3];
-        const double rsq = r.squaredNorm();
-        if (!(rsq < reachsq && rsq > 0.0)) continue;
         const auto g = gpd::body_contact_geometry<D>(p_i, p_j, r);
         if (g.gap < touch && g.lateral < gpd::kLateralReach * contact_distance)
           contact(i, j, g.n, contact_distance - g.gap);
