@@ -225,6 +225,15 @@ def save_figure(fig, ax, name, xlabel, ylabel, fontsize=8):
     plt.close(fig)
 
 
+def plot_curves(plt, runs):
+    """Axes with the stress-strain curve of each run (label -> result with a 'curve')."""
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    for label, r in runs.items():
+        c = np.array(r["curve"])
+        ax.plot(c[:, 0] * 1e3, c[:, 1] / 1e6, label=label)
+    return ax
+
+
 def write_report(results):
     import matplotlib
     matplotlib.use("Agg")
@@ -236,13 +245,12 @@ def write_report(results):
     if "ucs_2d" in results:
         lines += ["## Uniaxial compression, plane strain, 20 x 40 mm", "",
                   "| run | dx (mm) | strain rate (1/s) | peak (MPa) | peak / sigma_c |", "|---|---|---|---|---|"]
-        fig, ax = plt.subplots(figsize=(5, 3.5))
-        for tag, r in results["ucs_2d"].items():
-            lines.append(f"| {tag} | {r['dx'] * 1e3:g} | {r['rate']:g} | {r['peak'] / 1e6:.2f} | {r['ratio']:.4f} |")
-            c = np.array(r["curve"])
-            ax.plot(c[:, 0] * 1e3, c[:, 1] / 1e6, label=f"dx {r['dx'] * 1e3:g} mm, {r['rate']:g}/s")
+        ucs = results["ucs_2d"]
+        lines += [f"| {tag} | {r['dx'] * 1e3:g} | {r['rate']:g} | {r['peak'] / 1e6:.2f} | {r['ratio']:.4f} |"
+                  for tag, r in ucs.items()]
+        ax = plot_curves(plt, {f"dx {r['dx'] * 1e3:g} mm, {r['rate']:g}/s": r for r in ucs.values()})
         ax.axhline(SIGMA_C / 1e6, color="k", ls=":", lw=1, label="sigma_c")
-        save_figure(fig, ax, "ucs_2d.png", "axial strain (1e-3)", "axial stress (MPa)", fontsize=7)
+        save_figure(ax.figure, ax, "ucs_2d.png", "axial strain (1e-3)", "axial stress (MPa)", fontsize=7)
         lines += ["", "![](../../doc/figures/ucs_2d.png)", ""]
     if "biaxial_2d" in results:
         lines += ["## Biaxial compression, plane strain (dx 0.5 mm, 20/s)", "",
@@ -282,12 +290,9 @@ def write_report(results):
     if "flawed_2d" in results:
         lines += ["## Flawed specimens (plane strain, dx 0.5 mm, 6 mm flaws at 45 deg, frictionless contact)", "",
                   "| run | peak (MPa) | peak / sigma_c |", "|---|---|---|"]
-        fig, ax = plt.subplots(figsize=(5, 3.5))
-        for tag, r in results["flawed_2d"].items():
-            lines.append(f"| {tag} | {r['peak'] / 1e6:.1f} | {r['ratio']:.3f} |")
-            c = np.array(r["curve"])
-            ax.plot(c[:, 0] * 1e3, c[:, 1] / 1e6, label=tag)
-        save_figure(fig, ax, "flawed_stress_strain.png", "axial strain (1e-3)", "axial stress (MPa)")
+        lines += [f"| {tag} | {r['peak'] / 1e6:.1f} | {r['ratio']:.3f} |" for tag, r in results["flawed_2d"].items()]
+        ax = plot_curves(plt, results["flawed_2d"])
+        save_figure(ax.figure, ax, "flawed_stress_strain.png", "axial strain (1e-3)", "axial stress (MPa)")
         lines += ["", "![](../../doc/figures/flaw_one.png) ![](../../doc/figures/flaw_two.png)",
                   "![](../../doc/figures/flawed_stress_strain.png)", ""]
     (HERE / "results.md").write_text("\n".join(lines) + "\n")
