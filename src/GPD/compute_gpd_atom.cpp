@@ -5,6 +5,7 @@
 
 #include "compute_gpd_atom.h"
 
+#include "fix_gpd_bonds.h"
 #include "pair_gpd_bond.h"
 
 #include "atom.h"
@@ -68,7 +69,7 @@ ComputeGPDAtom::~ComputeGPDAtom()
 
 void ComputeGPDAtom::init()
 {
-  pair = dynamic_cast<PairGPDBond *>(force->pair_match("^gpd/bond", 0));
+  pair = PairGPDBond::find(lmp);
   if (!pair) error->all(FLERR, "compute gpd/atom requires pair_style gpd/bond");
 }
 
@@ -87,10 +88,13 @@ void ComputeGPDAtom::compute_peratom()
     array_atom = array_buf;
   }
   // the library interface may call this without init(): look the pair up here too
-  if (!pair) pair = dynamic_cast<PairGPDBond *>(force->pair_match("^gpd/bond", 0));
+  if (!pair) pair = PairGPDBond::find(lmp);
   if (!pair) error->all(FLERR, "compute gpd/atom requires pair_style gpd/bond");
-  if (!pair->state_valid())
+  const GPDSolidState solid = pair->state();
+  if (!solid.valid)
     error->all(FLERR, "compute gpd/atom: no GPD state yet; it exists after the first 'run' (run 0 is enough)");
+  const FixGPDBonds *bonds = FixGPDBonds::find(lmp);
+  const int *type = atom->type;
 
   const int nlocal = atom->nlocal;
   const int *mask = atom->mask;
@@ -103,23 +107,23 @@ void ComputeGPDAtom::compute_peratom()
       if (mask[i] & groupbit) {
         switch (columns[c].field) {
           case SIGMA:
-            if (!have_sigma) pair->cauchy_stress(i, sigma);
+            if (!have_sigma) solid.cauchy_stress(i, type[i], sigma);
             have_sigma = true;
             value = sigma[columns[c].index];
             break;
           case DEFGRAD:
-            if (!have_F) pair->deformation_gradient(i, F);
+            if (!have_F) solid.deformation_gradient(i, F);
             have_F = true;
             value = F[columns[c].index];
             break;
           case VOLUME:
-            value = pair->reference_volume(i);
+            value = solid.model->volume(atom->rmass_flag ? atom->rmass[i] : atom->mass[type[i]], type[i]);
             break;
           case NBOND:
-            value = pair->intact_bonds(i);
+            for (int k = 0; k < bonds->bonds_of(i); k++) value += bonds->intact(i, k) ? 1.0 : 0.0;
             break;
           case FRAGMENT:
-            value = pair->is_fragment(i) ? 1.0 : 0.0;
+            value = solid.fragment[i] ? 1.0 : 0.0;
             break;
         }
       }

@@ -4,16 +4,14 @@
 
 #include "fix_gpd_bonds.h"
 
-#include "pair_gpd_bond.h"
-
 #include "geometry.h"
 
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
-#include "force.h"
 #include "memory.h"
+#include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "update.h"
@@ -26,12 +24,18 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
+namespace {
+constexpr const char *STORE_ID = "GPD_BONDS";
+// restart layout version: refuse files of another layout with a message
+constexpr double RESTART_VERSION = 2.0;
+}    // namespace
+
 FixGPDBonds::FixGPDBonds(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), maxbond(0), npartner(nullptr), partner(nullptr), ref(nullptr),
-    omega(nullptr), bondbits(nullptr), cohesive(nullptr), lcorr(nullptr), stiffness(nullptr), state(nullptr), topology_stamp(0), bonds_created(false),
-    x0(nullptr), list(nullptr), grown(0), prd0{0.0, 0.0, 0.0}
+    Fix(lmp, narg, arg), bonds_created(false), configured(false), cutoff(0.0), list(nullptr), grown(0), stamp(0),
+    prd0{0.0, 0.0, 0.0}, nbroken{0.0, 0.0, 0.0}, pending{0.0, 0.0, 0.0}, maxbond(0), npartner(nullptr),
+    partner(nullptr), ref(nullptr), bits(nullptr), state(nullptr), x0(nullptr)
 {
-  if (narg != 3)
+  if (narg != 3 || strcmp(arg[0], STORE_ID) != 0)
     error->all(FLERR, "Fix {} is created by pair_style gpd/bond; do not define it in an input", style);
 
   restart_global = 1;
@@ -43,7 +47,7 @@ FixGPDBonds::FixGPDBonds(LAMMPS *lmp, int narg, char **arg) :
   FixGPDBonds::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
-  maxexchange = per_atom_values();
+  maxexchange = per_atom_values(maxbond);
 }
 
 FixGPDBonds::~FixGPDBonds()
@@ -53,13 +57,23 @@ FixGPDBonds::~FixGPDBonds()
   memory->destroy(npartner);
   memory->destroy(partner);
   memory->destroy(ref);
-  memory->destroy(omega);
-  memory->destroy(bondbits);
-  memory->destroy(cohesive);
-  memory->destroy(lcorr);
-  memory->destroy(stiffness);
+  memory->destroy(bits);
   memory->destroy(state);
   memory->destroy(x0);
+  for (Column &c : columns) memory->destroy(c.data);
+}
+
+FixGPDBonds *FixGPDBonds::find(LAMMPS *lmp)
+{
+  return dynamic_cast<FixGPDBonds *>(lmp->modify->get_fix_by_id(STORE_ID));
+}
+
+FixGPDBonds *FixGPDBonds::instance(LAMMPS *lmp)
+{
+  FixGPDBonds *store = find(lmp);
+  if (!store) store = dynamic_cast<FixGPDBonds *>(lmp->modify->add_fix(fmt::format("{0} all {0}", STORE_ID)));
+  if (!store) lmp->error->all(FLERR, "GPD: could not create the bond store fix {}", STORE_ID);
+  return store;
 }
 
 int FixGPDBonds::setmask()
@@ -67,9 +81,18 @@ int FixGPDBonds::setmask()
   return POST_NEIGHBOR | MIN_POST_NEIGHBOR;
 }
 
+void FixGPDBonds::configure(double cut, const gpd::TypePairTable<int> &bonded_types)
+{
+  cutoff = cut;
+  bonded = bonded_types;
+  configured = true;
+}
+
 void FixGPDBonds::init()
 {
-  // The occasional list is only used once, to create the bonds at the first run.
+  if (!bonds_created && !configured)
+    error->all(FLERR, "Fix {}: no pair_style gpd/bond configured the bonds; use pair_style gpd/bond", style);
+  // the occasional list is only used once, to create the bonds at the first run
   if (!bonds_created) neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL);
 }
 
@@ -89,8 +112,47 @@ void FixGPDBonds::setup_post_neighbor()
 
 void FixGPDBonds::post_neighbor()
 {
-  // exchange, sorting and new ghosts happen only on reneighboring steps
-  ++topology_stamp;
+  // exchange, sorting and new ghosts happen only on reneighbouring steps
+  ++stamp;
+  build_index();
+}
+
+/* ----------------------------------------------------------------------
+   local index of the closest image of every partner, valid until the next reneighbouring
+------------------------------------------------------------------------- */
+
+void FixGPDBonds::build_index()
+{
+  const int nlocal = atom->nlocal;
+  index.assign((size_t) nlocal * maxbond, -1);
+  if (!bonds_created) return;
+  for (int i = 0; i < nlocal; i++) {
+    for (int k = 0; k < npartner[i]; k++) {
+      int j = atom->map(partner[i][k]);
+      if (j < 0) {
+        if (intact(i, k))
+          error->one(FLERR,
+                     "pair gpd/bond: bond partner {} of atom {} is not known on this processor (the "
+                     "bond is longer than the ghost cutoff): if the run is stable, increase "
+                     "'comm_modify cutoff' or the neighbor skin; if it blew up, reduce the timestep "
+                     "(the log gives the stable step)",
+                     partner[i][k], atom->tag[i]);
+        continue;
+      }
+      index[(size_t) i * maxbond + k] = domain->closest_image(i, j);
+    }
+  }
+}
+
+gpd::BondTable FixGPDBonds::table() const
+{
+  gpd::BondTable t;
+  t.slots = maxbond;
+  t.count = npartner;
+  t.partner = index.data();
+  t.ref = maxbond > 0 && ref ? ref[0] : nullptr;
+  t.bits = maxbond > 0 && bits ? bits[0] : nullptr;
+  return t;
 }
 
 /* ----------------------------------------------------------------------
@@ -101,24 +163,22 @@ void FixGPDBonds::post_neighbor()
 
 void FixGPDBonds::create_bonds()
 {
-  auto pair = dynamic_cast<PairGPDBond *>(force->pair_match("^gpd/bond", 0));
-  if (!pair) error->all(FLERR, "Fix {} requires pair_style gpd/bond", style);
+  if (!configured) error->all(FLERR, "Fix {}: no pair_style gpd/bond configured the bonds", style);
   if (!list) error->all(FLERR, "Fix {}: the neighbor list for bond creation was not built", style);
   if (domain->triclinic) error->all(FLERR, "pair_style gpd/bond does not support triclinic boxes");
 
-  const double cut = pair->bond_cutoff();
   // pairs at exactly 2h on a lattice carry zero kernel weight; exclude them whatever the
   // round-off of the lattice positions, so the bond count does not depend on it
-  const double cutsq = cut * cut * (1.0 - 1.0e-9);
+  const double cutsq = cutoff * cutoff * (1.0 - 1.0e-9);
   const int dim = domain->dimension;
   const double prd[3] = {domain->xprd, domain->yprd, domain->zprd};
   const int periodic[3] = {domain->xperiodic, domain->yperiodic, dim == 3 ? domain->zperiodic : 0};
   for (int d = 0; d < dim; d++)
-    if (periodic[d] && prd[d] <= 2.0 * cut)
+    if (periodic[d] && prd[d] <= 2.0 * cutoff)
       error->all(FLERR,
                  "pair gpd/bond: periodic box length {} in dimension {} must exceed twice the "
                  "bond cutoff 2h = {}; enlarge the box or reduce h",
-                 prd[d], "xyz"[d], cut);
+                 prd[d], "xyz"[d], cutoff);
 
   // reference positions, unwrapped, sent unshifted to ghosts
   const int nlocal = atom->nlocal;
@@ -141,10 +201,9 @@ void FixGPDBonds::create_bonds()
   std::vector<std::vector<Candidate>> found(nlocal);
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = ilist[ii];
-    if (!pair->has_material(type[i])) continue;
     for (int jj = 0; jj < numneigh[i]; jj++) {
       const int j = firstneigh[i][jj] & NEIGHMASK;
-      if (!pair->bonded(type[i], type[j])) continue;
+      if (!bonded(type[i], type[j])) continue;
       Candidate c{tag[j], {0.0, 0.0, 0.0}};
       double rsq = 0.0;
       for (int d = 0; d < dim; d++) {
@@ -173,24 +232,23 @@ void FixGPDBonds::create_bonds()
   MPI_Allreduce(&mycount, &total, 1, MPI_LMP_BIGINT, MPI_SUM, world);
 
   resize_slots(std::max(newmax, 1));
+  const int changed = change_mask();
   for (int i = 0; i < nlocal; i++) {
     npartner[i] = (int) found[i].size();
     for (int k = 0; k < npartner[i]; k++) {
       partner[i][k] = found[i][k].tag;
       for (int d = 0; d < 3; d++) ref[i][3 * k + d] = found[i][k].d[d];
-      omega[i][k] = 1.0;
-      bondbits[i][k] = 0;
-      cohesive[i][2 * k] = cohesive[i][2 * k + 1] = 0.0;
+      bits[i][k] = gpd::bond_bits::kIntact;
     }
-    state[i] = CORRECTION_STALE;
+    state[i] = changed;
   }
   bonds_created = true;
   for (int d = 0; d < 3; d++) prd0[d] = prd[d];
 
   if (comm->me == 0) {
     const bigint natoms = atom->natoms;
-    utils::logmesg(lmp, "pair gpd/bond: created {} virtual bonds ({:.2f} per particle, at most {})\n",
-                   total / 2, natoms ? (double) total / natoms : 0.0, newmax);
+    utils::logmesg(lmp, "pair gpd/bond: created {} virtual bonds ({:.2f} per particle, at most {})\n", total / 2,
+                   natoms ? (double) total / natoms : 0.0, newmax);
   }
 }
 
@@ -217,7 +275,7 @@ void FixGPDBonds::check_bonds()
     for (int k = 0; k < npartner[i]; k++) {
       const int j = atom->map(partner[i][k]);
       if (j < 0) {
-        if (omega[i][k] > 0.0) {
+        if (intact(i, k)) {
           bad = 1;
           bad_i = tag[i];
           bad_j = partner[i][k];
@@ -260,41 +318,184 @@ void FixGPDBonds::check_bonds()
              ids[0], ids[1]);
 }
 
+/* ----------------------------------------------------------------------
+   breaking, counted once per bond by the lower-ID end
+------------------------------------------------------------------------- */
+
+void FixGPDBonds::break_bond(int i, int k, gpd::BreakReason why)
+{
+  bits[i][k] = (bits[i][k] & ~gpd::bond_bits::kIntact) | gpd::break_bits(why);
+  state[i] |= change_mask();
+  if (atom->tag[i] < partner[i][k]) pending[(int) why] += 1.0;
+}
+
+void FixGPDBonds::commit_breaks()
+{
+  double total[3];
+  MPI_Allreduce(pending, total, 3, MPI_DOUBLE, MPI_SUM, world);
+  for (int r = 0; r < 3; r++) {
+    nbroken[r] += total[r];
+    pending[r] = 0.0;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   client columns and flags
+------------------------------------------------------------------------- */
+
+void FixGPDBonds::allocate_column(Column &c, int nrows)
+{
+  const int w = c.per_bond ? c.width * maxbond : c.width;
+  memory->destroy(c.data);
+  if (w > 0 && nrows > 0) {
+    memory->create(c.data, nrows, w, "gpd/bonds:column");
+    for (int i = 0; i < nrows; i++)
+      for (int q = 0; q < w; q++) c.data[i][q] = c.per_bond ? 0.0 : c.init;
+  }
+}
+
+int FixGPDBonds::add_bond_column(const std::string &name, int width)
+{
+  for (size_t k = 0; k < columns.size(); k++)
+    if (columns[k].name == name) {
+      if (!columns[k].per_bond || columns[k].width != width)
+        error->all(FLERR, "Fix {}: column {} exists with another layout", style, name);
+      return (int) k;
+    }
+  columns.push_back({name, width, true, 0.0, nullptr});
+  allocate_column(columns.back(), grown);
+  maxexchange = per_atom_values(maxbond);
+  return (int) columns.size() - 1;
+}
+
+int FixGPDBonds::add_atom_column(const std::string &name, int width, double init)
+{
+  for (size_t k = 0; k < columns.size(); k++)
+    if (columns[k].name == name) {
+      if (columns[k].per_bond || columns[k].width != width)
+        error->all(FLERR, "Fix {}: column {} exists with another layout", style, name);
+      return (int) k;
+    }
+  columns.push_back({name, width, false, init, nullptr});
+  allocate_column(columns.back(), grown);
+  maxexchange = per_atom_values(maxbond);
+  return (int) columns.size() - 1;
+}
+
+int FixGPDBonds::add_atom_flag(const std::string &name, bool on_change)
+{
+  for (const Flag &f : flags)
+    if (f.name == name) return f.mask;
+  if (flags.size() >= 30) error->all(FLERR, "Fix {}: too many atom flags", style);
+  const int mask = 1 << (int) flags.size();
+  flags.push_back({name, mask, on_change});
+  // atoms whose bonds exist already have not been seen by the new client
+  if (on_change)
+    for (int i = 0; i < grown; i++) state[i] |= mask;
+  return mask;
+}
+
+double *FixGPDBonds::bond_column(int id) const
+{
+  return columns[id].data ? columns[id].data[0] : nullptr;
+}
+
+double *FixGPDBonds::atom_column(int id) const
+{
+  return columns[id].data ? columns[id].data[0] : nullptr;
+}
+
+int FixGPDBonds::change_mask() const
+{
+  int m = 0;
+  for (const Flag &f : flags)
+    if (f.on_change) m |= f.mask;
+  return m;
+}
+
 void FixGPDBonds::resize_slots(int newmax)
 {
   if (newmax == maxbond) return;
   maxbond = newmax;
   memory->destroy(partner);
   memory->destroy(ref);
-  memory->destroy(omega);
-  memory->destroy(bondbits);
-  memory->destroy(cohesive);
-  memory->create(partner, atom->nmax, maxbond, "gpd/bonds:partner");
-  memory->create(ref, atom->nmax, 3 * maxbond, "gpd/bonds:ref");
-  memory->create(omega, atom->nmax, maxbond, "gpd/bonds:omega");
-  memory->create(bondbits, atom->nmax, maxbond, "gpd/bonds:bondbits");
-  memory->create(cohesive, atom->nmax, 2 * maxbond, "gpd/bonds:cohesive");
-  maxexchange = per_atom_values();
+  memory->destroy(bits);
+  const int rows = std::max(grown, 1);
+  memory->create(partner, rows, maxbond, "gpd/bonds:partner");
+  memory->create(ref, rows, 3 * maxbond, "gpd/bonds:ref");
+  memory->create(bits, rows, maxbond, "gpd/bonds:bits");
+  for (Column &c : columns)
+    if (c.per_bond) allocate_column(c, rows);
+  maxexchange = per_atom_values(maxbond);
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   restart: the layout (slots, columns, flags) and the global counts; per atom its bonds
+------------------------------------------------------------------------- */
 
 void FixGPDBonds::write_restart(FILE *fp)
 {
-  if (comm->me == 0) {
-    double list[5] = {bonds_created ? 1.0 : 0.0, (double) maxbond, prd0[0], prd0[1], prd0[2]};
-    int size = 5 * sizeof(double);
-    fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 5, fp);
+  if (comm->me != 0) return;
+  std::vector<double> list = {RESTART_VERSION, bonds_created ? 1.0 : 0.0, (double) maxbond,
+                              prd0[0], prd0[1], prd0[2], nbroken[0], nbroken[1], nbroken[2]};
+  auto put_name = [&](const std::string &s) {
+    list.push_back((double) s.size());
+    for (char ch : s) list.push_back((double) (unsigned char) ch);
+  };
+  list.push_back((double) columns.size());
+  for (const Column &c : columns) {
+    put_name(c.name);
+    list.push_back(c.per_bond ? 1.0 : 0.0);
+    list.push_back(c.width);
+    list.push_back(c.init);
   }
+  list.push_back((double) flags.size());
+  for (const Flag &f : flags) {
+    put_name(f.name);
+    list.push_back(f.on_change ? 1.0 : 0.0);
+  }
+  const int size = (int) (list.size() * sizeof(double));
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(list.data(), sizeof(double), list.size(), fp);
 }
 
 void FixGPDBonds::restart(char *buf)
 {
-  auto list = (double *) buf;
-  bonds_created = list[0] > 0.5;
-  resize_slots((int) list[1]);
-  for (int d = 0; d < 3; d++) prd0[d] = list[2 + d];
+  const auto *list = (const double *) buf;
+  int m = 0;
+  if (list[m++] != RESTART_VERSION)
+    error->all(FLERR, "Fix {}: the restart file was written by another version of the GPD package; "
+                      "rerun the input that wrote it with this version", style);
+  bonds_created = list[m++] > 0.5;
+  const int slots = (int) list[m++];
+  for (double &p : prd0) p = list[m++];
+  for (double &n : nbroken) n = list[m++];
+  auto get_name = [&]() {
+    const int len = (int) list[m++];
+    std::string s;
+    for (int c = 0; c < len; c++) s.push_back((char) (int) list[m++]);
+    return s;
+  };
+  for (Column &c : columns) memory->destroy(c.data);
+  columns.clear();
+  const int ncol = (int) list[m++];
+  for (int k = 0; k < ncol; k++) {
+    Column c{get_name(), 0, false, 0.0, nullptr};
+    c.per_bond = list[m++] > 0.5;
+    c.width = (int) list[m++];
+    c.init = list[m++];
+    columns.push_back(c);
+  }
+  flags.clear();
+  const int nflag = (int) list[m++];
+  for (int k = 0; k < nflag; k++) {
+    const std::string name = get_name();
+    flags.push_back({name, 1 << k, list[m++] > 0.5});
+  }
+  maxbond = 0;
+  resize_slots(slots);
+  for (Column &c : columns)
+    if (!c.per_bond) allocate_column(c, std::max(grown, 1));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -304,20 +505,23 @@ void FixGPDBonds::grow_arrays(int nmax)
   const int oldmax = grown;
   memory->grow(npartner, nmax, "gpd/bonds:npartner");
   memory->grow(state, nmax, "gpd/bonds:state");
-  memory->grow(lcorr, nmax, 9, "gpd/bonds:lcorr");
-  memory->grow(stiffness, nmax, "gpd/bonds:stiffness");
   memory->grow(x0, nmax, 3, "gpd/bonds:x0");
   if (maxbond > 0) {
     memory->grow(partner, nmax, maxbond, "gpd/bonds:partner");
     memory->grow(ref, nmax, 3 * maxbond, "gpd/bonds:ref");
-    memory->grow(omega, nmax, maxbond, "gpd/bonds:omega");
-    memory->grow(bondbits, nmax, maxbond, "gpd/bonds:bondbits");
-    memory->grow(cohesive, nmax, 2 * maxbond, "gpd/bonds:cohesive");
+    memory->grow(bits, nmax, maxbond, "gpd/bonds:bits");
   }
+  for (Column &c : columns) {
+    const int w = c.per_bond ? c.width * maxbond : c.width;
+    if (w == 0) continue;
+    memory->grow(c.data, nmax, w, "gpd/bonds:column");
+    for (int i = oldmax; i < nmax; i++)
+      for (int q = 0; q < w; q++) c.data[i][q] = c.per_bond ? 0.0 : c.init;
+  }
+  const int changed = change_mask();
   for (int i = oldmax; i < nmax; i++) {    // atoms that appear later carry no bonds
     npartner[i] = 0;
-    state[i] = CORRECTION_STALE;
-    stiffness[i] = 1.0;
+    state[i] = changed;
   }
   grown = nmax;
 }
@@ -326,17 +530,24 @@ void FixGPDBonds::copy_arrays(int i, int j, int)
 {
   npartner[j] = npartner[i];
   state[j] = state[i];
-  std::memcpy(lcorr[j], lcorr[i], 9 * sizeof(double));
-  stiffness[j] = stiffness[i];
   std::memcpy(x0[j], x0[i], 3 * sizeof(double));
   const int n = npartner[i];
   if (n > 0) {
     std::memcpy(partner[j], partner[i], n * sizeof(tagint));
     std::memcpy(ref[j], ref[i], 3 * n * sizeof(double));
-    std::memcpy(omega[j], omega[i], n * sizeof(double));
-    std::memcpy(bondbits[j], bondbits[i], n * sizeof(int));
-    std::memcpy(cohesive[j], cohesive[i], 2 * n * sizeof(double));
+    std::memcpy(bits[j], bits[i], n * sizeof(int));
   }
+  for (Column &c : columns) {
+    const int w = c.per_bond ? c.width * n : c.width;
+    if (w > 0) std::memcpy(c.data[j], c.data[i], w * sizeof(double));
+  }
+}
+
+int FixGPDBonds::per_atom_values(int nbond) const
+{
+  int atom_cols = 0, bond_cols = 0;
+  for (const Column &c : columns) (c.per_bond ? bond_cols : atom_cols) += c.width;
+  return 2 + 3 + atom_cols + nbond * (5 + bond_cols);
 }
 
 int FixGPDBonds::pack_atom(int i, double *buf) const
@@ -344,18 +555,19 @@ int FixGPDBonds::pack_atom(int i, double *buf) const
   int m = 0;
   buf[m++] = npartner[i];
   buf[m++] = state[i];
-  for (int k = 0; k < 9; k++) buf[m++] = lcorr[i][k];
-  buf[m++] = stiffness[i];
   for (int d = 0; d < 3; d++) buf[m++] = x0[i][d];
+  for (const Column &c : columns)
+    if (!c.per_bond)
+      for (int q = 0; q < c.width; q++) buf[m++] = c.data[i][q];
   for (int k = 0; k < npartner[i]; k++) {
     buf[m++] = ubuf(partner[i][k]).d;
     buf[m++] = ref[i][3 * k];
     buf[m++] = ref[i][3 * k + 1];
     buf[m++] = ref[i][3 * k + 2];
-    buf[m++] = omega[i][k];
-    buf[m++] = bondbits[i][k];
-    buf[m++] = cohesive[i][2 * k];
-    buf[m++] = cohesive[i][2 * k + 1];
+    buf[m++] = bits[i][k];
+    for (const Column &c : columns)
+      if (c.per_bond)
+        for (int q = 0; q < c.width; q++) buf[m++] = c.data[i][c.width * k + q];
   }
   return m;
 }
@@ -365,9 +577,10 @@ int FixGPDBonds::unpack_atom(int i, const double *buf)
   int m = 0;
   npartner[i] = (int) buf[m++];
   state[i] = (int) buf[m++];
-  for (int k = 0; k < 9; k++) lcorr[i][k] = buf[m++];
-  stiffness[i] = buf[m++];
   for (int d = 0; d < 3; d++) x0[i][d] = buf[m++];
+  for (Column &c : columns)
+    if (!c.per_bond)
+      for (int q = 0; q < c.width; q++) c.data[i][q] = buf[m++];
   if (npartner[i] > maxbond)
     error->one(FLERR, "Fix {}: atom carries {} bonds but only {} slots exist (corrupt restart?)", style,
                npartner[i], maxbond);
@@ -376,10 +589,10 @@ int FixGPDBonds::unpack_atom(int i, const double *buf)
     ref[i][3 * k] = buf[m++];
     ref[i][3 * k + 1] = buf[m++];
     ref[i][3 * k + 2] = buf[m++];
-    omega[i][k] = buf[m++];
-    bondbits[i][k] = (int) buf[m++];
-    cohesive[i][2 * k] = buf[m++];
-    cohesive[i][2 * k + 1] = buf[m++];
+    bits[i][k] = (int) buf[m++];
+    for (Column &c : columns)
+      if (c.per_bond)
+        for (int q = 0; q < c.width; q++) c.data[i][c.width * k + q] = buf[m++];
   }
   return m;
 }
@@ -408,24 +621,24 @@ void FixGPDBonds::unpack_restart(int nlocal, int nth)
   for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
   m++;
   unpack_atom(nlocal, &extra[nlocal][m]);
-  state[nlocal] |= CORRECTION_STALE;
+  state[nlocal] |= change_mask();
 }
 
 int FixGPDBonds::size_restart(int i)
 {
-  return 1 + 2 + 9 + 1 + 3 + 8 * npartner[i];
+  return 1 + per_atom_values(npartner[i]);
 }
 
 int FixGPDBonds::maxsize_restart()
 {
-  return 1 + per_atom_values();
+  return 1 + per_atom_values(maxbond);
 }
 
-int FixGPDBonds::pack_forward_comm(int n, int *list, double *buf, int, int *)
+int FixGPDBonds::pack_forward_comm(int n, int *list_, double *buf, int, int *)
 {
   int m = 0;
   for (int ii = 0; ii < n; ii++) {
-    const int j = list[ii];
+    const int j = list_[ii];
     buf[m++] = x0[j][0];
     buf[m++] = x0[j][1];
     buf[m++] = x0[j][2];
@@ -436,8 +649,7 @@ int FixGPDBonds::pack_forward_comm(int n, int *list, double *buf, int, int *)
 void FixGPDBonds::unpack_forward_comm(int n, int first, double *buf)
 {
   int m = 0;
-  const int last = first + n;
-  for (int i = first; i < last; i++) {
+  for (int i = first; i < first + n; i++) {
     x0[i][0] = buf[m++];
     x0[i][1] = buf[m++];
     x0[i][2] = buf[m++];
@@ -446,7 +658,11 @@ void FixGPDBonds::unpack_forward_comm(int n, int first, double *buf)
 
 double FixGPDBonds::memory_usage()
 {
-  const double nmax = atom->nmax;
-  return nmax * (2.0 * sizeof(int) + 12.0 * sizeof(double)) +
-      nmax * maxbond * (sizeof(tagint) + sizeof(int) + 4.0 * sizeof(double));
+  int atom_cols = 0, bond_cols = 0;
+  for (const Column &c : columns) (c.per_bond ? bond_cols : atom_cols) += c.width;
+  const double rows = grown;
+  double bytes = rows * (2.0 * sizeof(int) + (3.0 + atom_cols) * sizeof(double));
+  bytes += rows * maxbond * (sizeof(tagint) + sizeof(int) + (3.0 + bond_cols) * sizeof(double));
+  bytes += (double) index.capacity() * sizeof(int);
+  return bytes;
 }

@@ -1,6 +1,6 @@
 /* -*- c++ -*- ----------------------------------------------------------
    GPD for LAMMPS: General Particle Dynamics for rock fracture (GPL-2.0).
-   Internal fix holding the virtual bonds of pair_style gpd/bond.
+   Internal fix GPD_BONDS: the one owner of the virtual bonds and their state.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_FIX_GPD_BONDS_H
@@ -8,19 +8,30 @@
 
 #include "fix.h"
 
+#include "bond_table.h"
+#include "type_pair_table.h"
+
+#include <string>
+#include <vector>
+
 namespace LAMMPS_NS {
 
-// Per-atom virtual-bond store: partner tags, reference vectors X_ij (exact negatives on the
-// two sides), integrity omega_ij = 1 - d_ij, and the correction matrix L_i with its state.
-// The arrays migrate with atoms, survive sorting and go into restart files, so a damage or
-// friction fix can walk and break bonds without ever rebuilding them (doc/theory.rst §2.1).
+// Per-atom virtual-bond store (doc/architecture.rst). It creates the bonds once (partner IDs,
+// reference vectors X_ij that are exact negatives on the two sides, bond bits), moves them
+// with their atoms, writes them to restart files, and keeps the columns its clients register:
+// per-bond and per-atom doubles (e.g. the cohesive history, the correction matrix L_i) and
+// per-atom flags. After every reneighbouring it looks up the local index of every partner, so
+// the bond table (core/bond_table.h) is valid from post_neighbor to the next reneighbouring.
+// It knows no pair or fix of the package: the pair configures it, clients register with it.
 class FixGPDBonds : public Fix {
  public:
-  enum StateBits { CORRECTION_STALE = 1, FRAGMENT = 2 };
-  enum BondBits { BROKEN_TENSION = 1, BROKEN_SHEAR = 2, FLAW = 4, COHESIVE = 8 };
-
   FixGPDBonds(class LAMMPS *, int, char **);
   ~FixGPDBonds() override;
+
+  // The store of this LAMMPS instance, created (ID and style GPD_BONDS, group all) on first use.
+  static FixGPDBonds *instance(class LAMMPS *);
+  static FixGPDBonds *find(class LAMMPS *);    // nullptr when there is none
+
   int setmask() override;
   void init() override;
   void init_list(int, class NeighList *) override;
@@ -31,7 +42,6 @@ class FixGPDBonds : public Fix {
 
   void write_restart(FILE *) override;
   void restart(char *) override;
-
   void grow_arrays(int) override;
   void copy_arrays(int, int, int) override;
   int pack_exchange(int, double *) override;
@@ -44,38 +54,97 @@ class FixGPDBonds : public Fix {
   void unpack_forward_comm(int, int, double *) override;
   double memory_usage() override;
 
-  // Marks bond k of local atom i as changed (damage): L_i is recomputed before next use.
-  void mark_changed(int i) { state[i] |= CORRECTION_STALE; }
+  // ---- set-up by pair gpd/bond, before the bonds are created
+  // bonds join particles of types a, b with bonded(a, b) != 0 closer than cutoff
+  void configure(double cutoff, const gpd::TypePairTable<int> &bonded);
+
+  // ---- registration of client columns (before the run that uses them). A name already in
+  // the store (e.g. read from a restart file) binds to the existing column.
+  int add_bond_column(const std::string &name, int width);
+  int add_atom_column(const std::string &name, int width, double init);
+  // a per-atom flag bit; on_change flags are set whenever a bond of the atom changes, when
+  // the atom's bonds are created and when it is read from a restart file
+  int add_atom_flag(const std::string &name, bool on_change);
+  double *bond_column(int id) const;    // value c of slot s at [s * width + c]
+  double *atom_column(int id) const;    // value c of atom i at [i * width + c]
+
+  // ---- the bonds
   bool created() const { return bonds_created; }
+  gpd::BondTable table() const;         // local atoms; partner indices valid after post_neighbor
+  int slots() const { return maxbond; }
+  int topology_stamp() const { return stamp; }    // changes when partner indices may have changed
+  int bonds_of(int i) const { return npartner[i]; }
+  tagint partner_tag(int i, int k) const { return partner[i][k]; }
+  int partner_index(int i, int k) const { return index[(size_t) i * maxbond + k]; }
+  const double *reference_vector(int i, int k) const { return &ref[i][3 * k]; }
+  const double *reference_position(int i) const { return x0[i]; }    // local and ghost
+  int bond_bits(int i, int k) const { return bits[i][k]; }
+  bool intact(int i, int k) const { return bits[i][k] & gpd::bond_bits::kIntact; }
+  void set_bond_bits(int i, int k, int set, int clear) { bits[i][k] = (bits[i][k] | set) & ~clear; }
 
-  // bond data, indexed [local atom][bond slot < npartner[i]]
-  int maxbond;          // slots per atom, the same on every rank
-  int *npartner;
-  tagint **partner;
-  double **ref;         // X_ij, 3 values per slot (z = 0 in 2D)
-  double **omega;       // integrity, 1 intact, 0 broken
-  int **bondbits;       // BondBits: how the bond broke, or that it crosses a flaw
-  double **cohesive;    // per slot: length at break, largest opening since (COHESIVE bonds)
-  double **lcorr;       // L_i, row-major 3x3 (upper-left DxD used in 2D)
-  double *stiffness;    // g_i = 1 - D_i^f, stiffness factor from fracture damage (eq. 10c)
-  int *state;           // StateBits
-  int topology_stamp;   // incremented when local indices of partners may have changed
-  double **x0;          // reference position (unwrapped, at bond creation), local + ghost
+  bool flag(int i, int mask) const { return state[i] & mask; }
+  void set_flag(int i, int mask) { state[i] |= mask; }
+  void clear_flag(int i, int mask) { state[i] &= ~mask; }
 
-  // sends x0 of owned atoms to their ghosts (x0 of ghosts is only valid after this call)
+  // Breaks the side of bond k stored with local atom i (each end breaks its own side from the
+  // same data). The bond is counted once, by the end with the lower atom ID, in pending counts
+  // that commit_breaks() adds up over the ranks.
+  void break_bond(int i, int k, gpd::BreakReason why);
+  void commit_breaks();    // collective
+  double broken(gpd::BreakReason why) const { return nbroken[(int) why]; }
+  double broken_total() const { return nbroken[0] + nbroken[1] + nbroken[2]; }
+
+  // sends the reference positions of owned atoms to their ghosts
   void communicate_reference();
 
- private:
-  bool bonds_created;
-  class NeighList *list;
-  int grown;           // rows allocated so far
+  // ---- contact on crack faces: the fix gpd/friction that fix gpd/damage adds when no other
+  // handles them (the contact fix asks whether it is that one)
+  void set_fallback_contact(const std::string &fix_id) { fallback_contact = fix_id; }
+  const std::string &fallback_contact_id() const { return fallback_contact; }
 
-  double prd0[3];       // box lengths when the bonds were created (periodic images)
+ private:
+  struct Column {
+    std::string name;
+    int width;
+    bool per_bond;
+    double init;
+    double **data;
+  };
+  struct Flag {
+    std::string name;
+    int mask;
+    bool on_change;
+  };
+
+  bool bonds_created;
+  bool configured;
+  double cutoff;
+  gpd::TypePairTable<int> bonded;
+  class NeighList *list;
+  int grown;    // rows allocated so far
+  int stamp;
+  double prd0[3];    // box lengths when the bonds were created (periodic images)
+  double nbroken[3], pending[3];    // global counts by gpd::BreakReason, this rank's uncommitted ones
+  std::string fallback_contact;
+
+  int maxbond;    // slots per atom, the same on every rank
+  int *npartner;
+  tagint **partner;
+  double **ref;    // X_ij, 3 values per slot (z = 0 in 2D)
+  int **bits;      // gpd::bond_bits
+  int *state;      // flags
+  double **x0;     // reference position (unwrapped, at bond creation), local + ghost
+  std::vector<int> index;    // partner local index per slot of local atoms, -1 if not known
+  std::vector<Column> columns;
+  std::vector<Flag> flags;
 
   void create_bonds();
   void check_bonds();
+  void build_index();
   void resize_slots(int newmax);
-  int per_atom_values() const { return 2 + 3 + 8 * maxbond + 9 + 1; }
+  void allocate_column(Column &c, int nrows);
+  int change_mask() const;
+  int per_atom_values(int nbond) const;
   int pack_atom(int i, double *buf) const;
   int unpack_atom(int i, const double *buf);
 };

@@ -7,7 +7,6 @@
 #include "fix_gpd_friction.h"
 
 #include "fix_gpd_bonds.h"
-#include "fix_gpd_damage.h"
 #include "pair_gpd_bond.h"
 
 #include "atom.h"
@@ -30,18 +29,12 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-namespace {
-enum CommMode { COMM_PREDICTED, COMM_COUNT, COMM_NORMAL };
-// A pair stays in contact up to this factor beyond its contact distance: the overlap term
-// pushes touching pairs out to the contact distance exactly, and without the band they
-// would flicker in and out of contact and creep (decisions.rst).
-constexpr double kTouch = 1.0 + 1.0e-3;
-}
+using gpd::kTouch;
 
 FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), contact_distance(0.0), use_bodies(false), prescribed_bit(0), pair(nullptr), bonds(nullptr),
     list(nullptr), nmax(0), vf(nullptr), normal(nullptr), mass_of(nullptr), ncontact(nullptr), fcontact(nullptr),
-    comm_mode(COMM_PREDICTED), damage(nullptr), idle(false), work(0.0), nstick(0.0), nslip(0.0)
+    fallback(false), idle(false), work(0.0), nstick(0.0), nslip(0.0)
 {
   if (narg < 5 || strcmp(arg[3], "mu_k") != 0)
     error->all(FLERR, "fix gpd/friction: syntax is 'fix ID group gpd/friction mu_k M [mu_s S] "
@@ -51,7 +44,7 @@ FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
   law.mu_s = law.mu_k;
   law.overlap_rate = 0.1;
   const int ntypes = atom->ntypes;
-  body_pair.assign((size_t) (ntypes + 1) * (ntypes + 1), 0);
+  body_pair = gpd::TypePairTable<int>(ntypes, 0);
 
   int iarg = 5;
   while (iarg < narg) {
@@ -70,8 +63,7 @@ FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
       int ilo, ihi, jlo, jhi;
       utils::bounds(FLERR, arg[iarg + 1], 1, ntypes, ilo, ihi, error);
       utils::bounds(FLERR, arg[iarg + 2], 1, ntypes, jlo, jhi, error);
-      for (int a = ilo; a <= ihi; a++)
-        for (int b = jlo; b <= jhi; b++) body_pair[a * (ntypes + 1) + b] = body_pair[b * (ntypes + 1) + a] = 1;
+      body_pair.set(ilo, ihi, jlo, jhi, 1);
       body_type.resize(ntypes + 1, 0);
       for (int a = ilo; a <= ihi; a++) body_type[a] = 1;
       for (int b = jlo; b <= jhi; b++) body_type[b] = 1;
@@ -102,10 +94,6 @@ FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
       if (g < 0) error->all(FLERR, "fix gpd/friction: prescribed group {} does not exist", arg[iarg + 1]);
       prescribed_bit = group->bitmask[g];
       iarg += 2;
-    } else if (key == "automatic") {
-      // internal: the contact that fix gpd/damage ID adds (contact yes); not for input scripts
-      automatic_of = arg[iarg + 1];
-      iarg += 2;
     } else if (key == "overlap") {
       law.overlap_rate = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(law.overlap_rate >= 0.0 && law.overlap_rate <= 1.0))
@@ -121,14 +109,13 @@ FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
   if (!(law.mu_s >= law.mu_k))
     error->all(FLERR, "fix gpd/friction: mu_s ({}) must be >= mu_k ({})", law.mu_s, law.mu_k);
   // per type pair: the global law, with the coefficients of the last matching 'types'
-  laws.assign((size_t) (ntypes + 1) * (ntypes + 1), law);
-  for (const TypeCoeff &tc : type_coeffs)
-    for (int a = tc.ilo; a <= tc.ihi; a++)
-      for (int b = tc.jlo; b <= tc.jhi; b++)
-        for (const size_t k : {(size_t) a * (ntypes + 1) + b, (size_t) b * (ntypes + 1) + a}) {
-          laws[k].mu_k = tc.mu_k;
-          laws[k].mu_s = tc.mu_s;
-        }
+  laws = gpd::TypePairTable<gpd::FrictionLaw>(ntypes, law);
+  for (const TypeCoeff &tc : type_coeffs) {
+    gpd::FrictionLaw lw = law;
+    lw.mu_k = tc.mu_k;
+    lw.mu_s = tc.mu_s;
+    laws.set(tc.ilo, tc.ihi, tc.jlo, tc.jhi, lw);
+  }
 
   vector_flag = 1;
   size_vector = 3;
@@ -172,13 +159,15 @@ void FixGPDFriction::grow()
 
 void FixGPDFriction::init()
 {
-  pair = dynamic_cast<PairGPDBond *>(force->pair_match("^gpd/bond", 0));
+  pair = PairGPDBond::find(lmp);
   if (!pair) error->all(FLERR, "fix gpd/friction requires pair_style gpd/bond");
-  bonds = pair->bond_store();
+  bonds = FixGPDBonds::find(lmp);
+  if (!bonds) error->all(FLERR, "fix gpd/friction: pair gpd/bond has no bond store yet");
+  fallback = bonds->fallback_contact_id() == id;
   const int ntypes = atom->ntypes;
   for (int a = 1; a <= ntypes; a++)
     for (int b = a; b <= ntypes; b++)
-      if (body_pair[a * (ntypes + 1) + b] && pair->bonded(a, b))
+      if (body_pair(a, b) && pair->model().bonded(a, b))
         error->all(FLERR,
                    "fix gpd/friction: bodies {} {} are bonded to each other; add 'pair_coeff {} {} none' "
                    "so they touch instead",
@@ -189,18 +178,18 @@ void FixGPDFriction::init()
       error->all(FLERR, "fix gpd/friction: give the contact distance of bodies with 'distance d'");
     // candidates reach a lateral offset of kLateralReach d (eq. 28c) within the pair's list
     const double reach = kTouch * contact_distance * std::sqrt(1.0 + gpd::kLateralReach * gpd::kLateralReach);
-    if (reach > pair->bond_cutoff())
+    if (reach > pair->model().bond_cutoff())
       error->all(FLERR,
                  "fix gpd/friction: contact distance {} reaches {} (with the lateral reach of 0.75 d), "
                  "beyond the pair cutoff 2h = {}; use a smaller distance or a larger h",
-                 contact_distance, reach, pair->bond_cutoff());
+                 contact_distance, reach, pair->model().bond_cutoff());
     neighbor->add_request(this, NeighConst::REQ_FULL);
   }
   if (strcmp(update->integrate_style, "verlet") != 0)
     error->all(FLERR, "fix gpd/friction requires run_style verlet");
   // the contact stops the motion predicted from the forces known when it runs: a fix that
   // changes forces later in the step makes it inexact
-  if (!automatic() && comm->me == 0) {
+  if (!fallback && comm->me == 0) {
     bool after = false;
     for (int m = 0; m < modify->nfix; m++) {
       Fix *other = modify->fix[m];
@@ -208,25 +197,18 @@ void FixGPDFriction::init()
         after = true;
         continue;
       }
-      const auto *fr = dynamic_cast<FixGPDFriction *>(other);
-      if (after && (modify->fmask[m] & POST_FORCE) && !(fr && fr->automatic()))
+      if (after && (modify->fmask[m] & POST_FORCE) && other->id != bonds->fallback_contact_id())
         error->warning(FLERR,
                        "fix gpd/friction {}: fix {} ({}) changes forces after it, which the contact "
                        "does not see; define fix gpd/friction after the fixes that set or add forces",
                        id, other->id, other->style);
     }
   }
-  damage = nullptr;
+  // the fallback contact of fix gpd/damage stays idle while an input's fix gpd/friction exists
   idle = false;
-  if (!automatic_of.empty()) {
-    damage = dynamic_cast<FixGPDDamage *>(modify->get_fix_by_id(automatic_of));
-    if (!damage)
-      error->all(FLERR,
-                 "fix gpd/friction: keyword automatic is internal to fix gpd/damage ({} is not a "
-                 "gpd/damage fix); remove it",
-                 automatic_of);
+  if (fallback) {
     for (const Fix *other : modify->get_fix_by_style("^gpd/friction"))
-      if (other != this && !static_cast<const FixGPDFriction *>(other)->automatic()) idle = true;
+      if (other != this && other->id != bonds->fallback_contact_id()) idle = true;
     if (idle)
       for (int i = 0; i < nmax; i++) fcontact[i][0] = fcontact[i][1] = fcontact[i][2] = 0.0;
   }
@@ -244,10 +226,10 @@ void FixGPDFriction::setup(int vflag)
 
 void FixGPDFriction::post_force(int)
 {
-  if (!bonds || !bonds->created() || !pair->state_valid()) return;
-  // the automatic contact of fix gpd/damage: idle before the first broken bond or flaw pair,
-  // and while a fix gpd/friction of the input handles the contacts
-  if (idle || (damage && damage->broken_pairs() == 0.0)) {
+  if (!bonds || !bonds->created() || !pair->state().valid) return;
+  // nothing to do before the first broken bond or flaw pair unless bodies touch; the
+  // fallback contact of fix gpd/damage is idle while a fix gpd/friction of the input exists
+  if (idle || (!use_bodies && bonds->broken_total() == 0.0)) {
     nstick = nslip = 0.0;
     return;
   }
@@ -261,15 +243,18 @@ void FixGPDFriction::post_force(int)
     mass_of[i] = atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
     for (int d = 0; d < 3; d++) vf[i][d] = d < dim ? v[i][d] + dt * f[i][d] / mass_of[i] : 0.0;
   }
-  comm_mode = COMM_PREDICTED;
-  comm->forward_comm(this, 4);
+  comm_fields.clear();
+  comm_fields.add(vf[0], 3, 3);
+  comm_fields.add(mass_of, 1, 1);
+  comm->forward_comm(this, comm_fields.width());
   if (use_bodies) {
     if (dim == 2)
       surface_normals<2>();
     else
       surface_normals<3>();
-    comm_mode = COMM_NORMAL;
-    comm->forward_comm(this, 4);
+    comm_fields.clear();
+    comm_fields.add(normal[0], 4, 4);
+    comm->forward_comm(this, comm_fields.width());
   }
 
   double dwork = 0.0, dstick = 0.0, dslip = 0.0;
@@ -279,8 +264,9 @@ void FixGPDFriction::post_force(int)
     else
       apply<3>(pass, dwork, dstick, dslip);
     if (pass == 0) {
-      comm_mode = COMM_COUNT;
-      comm->forward_comm(this, 1);
+      comm_fields.clear();
+      comm_fields.add(ncontact, 1, 1);
+      comm->forward_comm(this, comm_fields.width());
     }
   }
   double local[3] = {dwork, dstick, dslip}, total[3];
@@ -311,16 +297,16 @@ template <int D> void FixGPDFriction::surface_normals()
       const int *jlist = list->firstneigh[i];
       for (int jj = 0; jj < list->numneigh[i] && !near; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
-        if (!body_pair[type[i] * (ntypes + 1) + type[j]]) continue;
+        if (!body_pair(type[i], type[j])) continue;
         double rsq = 0.0;
         for (int c = 0; c < D; c++) rsq += (x[j][c] - x[i][c]) * (x[j][c] - x[i][c]);
         near = rsq < reachsq;
       }
     }
     if (near) {
-      for (int k = 0; k < bonds->npartner[i]; k++) {
-        if (bonds->omega[i][k] == 0.0) continue;
-        const int j = pair->partner_index(i, k);
+      for (int k = 0; k < bonds->bonds_of(i); k++) {
+        if (!bonds->intact(i, k)) continue;
+        const int j = bonds->partner_index(i, k);
         if (j < 0) continue;
         gpd::Vec<D> d;
         for (int c = 0; c < D; c++) d[c] = x[i][c] - x[j][c];
@@ -364,10 +350,8 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
     }
     Vec w;
     for (int d = 0; d < D; d++) w[d] = vf[j][d] - vf[i][d];
-    const double share = fixed_i ? ncontact[j] : fixed_j ? ncontact[i] : std::max(ncontact[i], ncontact[j]);
-    const double mpair = fixed_i ? mass_of[j] : fixed_j ? mass_of[i] : mass_of[i] * mass_of[j] / (mass_of[i] + mass_of[j]);
-    const double mred = mpair / std::max(share, 1.0);
-    const gpd::FrictionLaw &lw = laws[(size_t) type[i] * (ntypes + 1) + type[j]];
+    const double mred = gpd::shared_contact_mass(mass_of[i], mass_of[j], fixed_i, fixed_j, ncontact[i], ncontact[j]);
+    const gpd::FrictionLaw &lw = laws(type[i], type[j]);
     const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, overlap));
     if (c.mode == gpd::ContactMode::Open) return;
     for (int d = 0; d < D; d++) {
@@ -379,11 +363,7 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
         dstick += 1.0;
       else
         dslip += 1.0;
-      // friction work over the step: tangential force against the sliding left after it
-      const Vec wn = w.dot(n) * n;
-      const Vec ft = c.on_j - c.normal * n;
-      const Vec slide = (w - wn) + dt * ft / mred;
-      dwork += -ft.dot(slide) * dt;
+      dwork += gpd::frictional_work<D>(c, w, n, mred, dt);
     }
   };
 
@@ -395,18 +375,18 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
     if (!(mask[i] & groupbit)) continue;
     // crack faces and flaw pairs: a broken bond is in contact when shorter than in the
     // reference state
-    for (int k = 0; k < bonds->npartner[i]; k++) {
-      if (bonds->omega[i][k] != 0.0) continue;
-      const int j = pair->partner_index(i, k);
+    for (int k = 0; k < bonds->bonds_of(i); k++) {
+      if (bonds->intact(i, k)) continue;
+      const int j = bonds->partner_index(i, k);
       if (j < 0 || !(mask[j] & groupbit)) continue;
-      const double *X = &bonds->ref[i][3 * k];
+      const double *X = bonds->reference_vector(i, k);
       double r0sq = 0.0, rsq = 0.0;
       for (int d = 0; d < D; d++) {
         r0sq += X[d] * X[d];
         const double dx = x[j][d] - x[i][d];
         rsq += dx * dx;
       }
-      if (rsq < kTouch * kTouch * r0sq && rsq > 0.0) {
+      if (gpd::crack_faces_touch(rsq, r0sq)) {
         const double r = std::sqrt(rsq);
         Vec n;
         for (int d = 0; d < D; d++) n[d] = (x[j][d] - x[i][d]) / r;
@@ -419,7 +399,7 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
       const int jnum = list->numneigh[i];
       for (int jj = 0; jj < jnum; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
-        if (!body_pair[type[i] * (ntypes + 1) + type[j]] || !(mask[j] & groupbit)) continue;
+        if (!body_pair(type[i], type[j]) || !(mask[j] & groupbit)) continue;
         Vec r;
         for (int d = 0; d < D; d++) r[d] = x[j][d] - x[i][d];
         const double rsq = r.squaredNorm();
@@ -447,44 +427,12 @@ double FixGPDFriction::compute_vector(int n)
 
 int FixGPDFriction::pack_forward_comm(int n, int *list_, double *buf, int, int *)
 {
-  int m = 0;
-  for (int ii = 0; ii < n; ii++) {
-    const int j = list_[ii];
-    if (comm_mode == COMM_PREDICTED) {
-      buf[m++] = vf[j][0];
-      buf[m++] = vf[j][1];
-      buf[m++] = vf[j][2];
-      buf[m++] = mass_of[j];
-    } else if (comm_mode == COMM_NORMAL) {
-      buf[m++] = normal[j][0];
-      buf[m++] = normal[j][1];
-      buf[m++] = normal[j][2];
-      buf[m++] = normal[j][3];
-    } else {
-      buf[m++] = ncontact[j];
-    }
-  }
-  return m;
+  return comm_fields.pack(n, list_, buf);
 }
 
 void FixGPDFriction::unpack_forward_comm(int n, int first, double *buf)
 {
-  int m = 0;
-  for (int i = first; i < first + n; i++) {
-    if (comm_mode == COMM_PREDICTED) {
-      vf[i][0] = buf[m++];
-      vf[i][1] = buf[m++];
-      vf[i][2] = buf[m++];
-      mass_of[i] = buf[m++];
-    } else if (comm_mode == COMM_NORMAL) {
-      normal[i][0] = buf[m++];
-      normal[i][1] = buf[m++];
-      normal[i][2] = buf[m++];
-      normal[i][3] = buf[m++];
-    } else {
-      ncontact[i] = buf[m++];
-    }
-  }
+  comm_fields.unpack(n, first, buf);
 }
 
 void FixGPDFriction::write_restart(FILE *fp)

@@ -7,7 +7,10 @@
 
 #include "fix.h"
 
+#include "gpd_comm.h"
+
 #include "contact.h"
+#include "type_pair_table.h"
 
 #include <string>
 #include <vector>
@@ -31,7 +34,6 @@ class FixGPDFriction : public Fix {
   void write_restart(FILE *) override;
   void restart(char *) override;
   double memory_usage() override;
-  bool automatic() const { return !automatic_of.empty(); }
 
  private:
   struct TypeCoeff {
@@ -40,10 +42,10 @@ class FixGPDFriction : public Fix {
   };
   gpd::FrictionLaw law;                 // global coefficients, weakening and overlap rate
   std::vector<TypeCoeff> type_coeffs;   // the 'types' keywords, in order
-  std::vector<gpd::FrictionLaw> laws;   // (ntypes+1)^2: the law of each type pair
+  gpd::TypePairTable<gpd::FrictionLaw> laws;    // the law of each type pair
   double contact_distance;    // for body pairs; <= 0 until init (default: lattice spacing)
-  std::vector<int> body_pair;    // (ntypes+1)^2 flags, 1 for type pairs in contact as bodies
-  std::vector<int> body_type;    // ntypes+1 flags, 1 for types in a body pair
+  gpd::TypePairTable<int> body_pair;    // 1 for type pairs in contact as bodies
+  std::vector<int> body_type;           // per type: 1 for types in a body pair
   bool use_bodies;
   int prescribed_bit;    // group whose motion is imposed (platens, a fixed slope): infinite mass
 
@@ -57,10 +59,9 @@ class FixGPDFriction : public Fix {
   double *mass_of;      // mass of local and ghost atoms
   double *ncontact;     // number of contacts of local and ghost atoms (sharing)
   double **fcontact;    // per-atom contact force (output)
-  int comm_mode;
-  std::string automatic_of;       // ID of the fix gpd/damage this contact belongs to, if any
-  class FixGPDDamage *damage;     // that fix (automatic contact only)
-  bool idle;                      // automatic contact while another gpd/friction fix exists
+  GPDCommFields comm_fields;
+  bool fallback;    // the frictionless contact fix gpd/damage adds (the bond store says so)
+  bool idle;        // the fallback while another gpd/friction fix handles the faces
 
   double work;          // frictional work dissipated (all steps)
   double nstick, nslip; // contacts sticking / slipping at the last step (each pair once)

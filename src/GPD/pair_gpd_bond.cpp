@@ -8,10 +8,8 @@
 
 #include "fix_gpd_bonds.h"
 
-#include "correction.h"
-#include "hourglass.h"
-#include "timestep.h"
-#include "viscosity.h"
+#include "corrected_sph.h"
+#include "damage_index.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -32,8 +30,6 @@ using namespace LAMMPS_NS;
 
 namespace {
 
-enum CommMode { COMM_DEFGRAD, COMM_ASTRESS };
-
 // Directory holding this plugin's shared object, so the shipped potentials/ directory
 // beside it is found without any environment variable.
 std::string plugin_directory()
@@ -53,33 +49,14 @@ bool file_exists(const std::string &path)
   return in.good();
 }
 
-template <int D> inline gpd::Mat<D> load(const double *a)
-{
-  return Eigen::Map<const Eigen::Matrix<double, D, D, Eigen::RowMajor>>(a);
-}
-
-template <int D> inline void store(const gpd::Mat<D> &m, double *a)
-{
-  Eigen::Map<Eigen::Matrix<double, D, D, Eigen::RowMajor>> out(a);
-  out = m;
-}
-
-// L is kept as a full 3x3 row-major block in the bond store; 2D uses its upper-left corner.
-template <int D> inline gpd::Mat<D> load_l(const double *a)
-{
-  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(a).topLeftCorner<D, D>();
-}
-
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
 
 PairGPDBond::PairGPDBond(LAMMPS *lmp) :
-    Pair(lmp), h(0.0), kernel_type(gpd::KernelType::CubicSpline), plane_mode(gpd::PlaneMode::Strain),
-    thickness(1.0), c_hourglass(1.0), alpha_viscosity(0.0), dt_safety(0.3), bond_flag(nullptr),
-    bonds(nullptr), dt_stable(0.0), state_ready(false), nmax(0), defgrad(nullptr),
-    astress(nullptr), volume(nullptr), comm_mode(COMM_DEFGRAD), cache_stamp(-1), cache_nlocal(0),
-    cache_slots(0)
+    Pair(lmp), bonds(nullptr), col_correction(-1), col_stiffness(-1), stale_mask(0), fragment_mask(0),
+    dt_stable(0.0), state_ready(false), nmax(0), defgrad(nullptr), astress(nullptr), fragment(nullptr),
+    measure(nullptr), cache_stamp(-1), cache_nlocal(-1)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -93,11 +70,16 @@ PairGPDBond::~PairGPDBond()
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
-    memory->destroy(bond_flag);
   }
   memory->destroy(defgrad);
   memory->destroy(astress);
-  memory->destroy(volume);
+  memory->destroy(fragment);
+  memory->destroy(measure);
+}
+
+PairGPDBond *PairGPDBond::find(LAMMPS *lmp)
+{
+  return dynamic_cast<PairGPDBond *>(lmp->force->pair_match("^gpd/bond", 0));
 }
 
 void PairGPDBond::allocate()
@@ -106,12 +88,9 @@ void PairGPDBond::allocate()
   const int n = atom->ntypes;
   memory->create(setflag, n + 1, n + 1, "pair:setflag");
   memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
-  memory->create(bond_flag, n + 1, n + 1, "pair:bond_flag");
   for (int i = 0; i <= n; i++)
-    for (int j = 0; j <= n; j++) {
-      setflag[i][j] = 0;
-      bond_flag[i][j] = 0;
-    }
+    for (int j = 0; j <= n; j++) setflag[i][j] = 0;
+  bond_flags = gpd::TypePairTable<int>(n, 0);
   material_index.assign(n + 1, -1);
 }
 
@@ -123,8 +102,8 @@ void PairGPDBond::allocate()
 void PairGPDBond::settings(int narg, char **arg)
 {
   if (narg < 1) error->all(FLERR, "Illegal pair_style gpd/bond command: give the smoothing length h");
-  h = utils::numeric(FLERR, arg[0], false, lmp);
-  if (!(h > 0.0))
+  params.h = utils::numeric(FLERR, arg[0], false, lmp);
+  if (!(params.h > 0.0))
     error->all(FLERR, "pair_style gpd/bond: smoothing length h must be > 0 (got {}); bonds reach 2h", arg[0]);
 
   int iarg = 1;
@@ -133,29 +112,29 @@ void PairGPDBond::settings(int narg, char **arg)
     if (iarg + 1 >= narg) error->all(FLERR, "pair_style gpd/bond: keyword {} needs a value", key);
     const std::string val = arg[iarg + 1];
     if (key == "kernel") {
-      if (!gpd::parse_kernel_type(val, kernel_type))
+      if (!gpd::parse_kernel_type(val, params.kernel))
         error->all(FLERR, "pair_style gpd/bond: unknown kernel '{}'; use cubic or wendland", val);
     } else if (key == "plane") {
       if (val == "strain")
-        plane_mode = gpd::PlaneMode::Strain;
+        params.plane = gpd::PlaneMode::Strain;
       else if (val == "stress")
-        plane_mode = gpd::PlaneMode::Stress;
+        params.plane = gpd::PlaneMode::Stress;
       else
         error->all(FLERR, "pair_style gpd/bond: plane must be 'strain' or 'stress', not '{}'", val);
     } else if (key == "thickness") {
-      thickness = utils::numeric(FLERR, val, false, lmp);
-      if (!(thickness > 0.0)) error->all(FLERR, "pair_style gpd/bond: thickness must be > 0 (got {})", val);
+      params.thickness = utils::numeric(FLERR, val, false, lmp);
+      if (!(params.thickness > 0.0)) error->all(FLERR, "pair_style gpd/bond: thickness must be > 0 (got {})", val);
     } else if (key == "hourglass") {
-      c_hourglass = utils::numeric(FLERR, val, false, lmp);
-      if (!(c_hourglass >= 0.0))
+      params.c_hourglass = utils::numeric(FLERR, val, false, lmp);
+      if (!(params.c_hourglass >= 0.0))
         error->all(FLERR, "pair_style gpd/bond: hourglass coefficient must be >= 0 (got {})", val);
     } else if (key == "viscosity") {
-      alpha_viscosity = utils::numeric(FLERR, val, false, lmp);
-      if (!(alpha_viscosity >= 0.0))
+      params.alpha_viscosity = utils::numeric(FLERR, val, false, lmp);
+      if (!(params.alpha_viscosity >= 0.0))
         error->all(FLERR, "pair_style gpd/bond: viscosity coefficient must be >= 0 (got {})", val);
     } else if (key == "safety") {
-      dt_safety = utils::numeric(FLERR, val, false, lmp);
-      if (!(dt_safety > 0.0 && dt_safety <= 1.0))
+      params.dt_safety = utils::numeric(FLERR, val, false, lmp);
+      if (!(params.dt_safety > 0.0 && params.dt_safety <= 1.0))
         error->all(FLERR, "pair_style gpd/bond: safety factor must lie in (0, 1] (got {})", val);
     } else {
       error->all(FLERR,
@@ -165,9 +144,9 @@ void PairGPDBond::settings(int narg, char **arg)
     }
     iarg += 2;
   }
-  if (domain->dimension == 3 && plane_mode == gpd::PlaneMode::Stress)
+  if (domain->dimension == 3 && params.plane == gpd::PlaneMode::Stress)
     error->all(FLERR, "pair_style gpd/bond: 'plane stress' applies to dimension 2 only");
-  if (domain->dimension == 3 && thickness != 1.0)
+  if (domain->dimension == 3 && params.thickness != 1.0)
     error->all(FLERR, "pair_style gpd/bond: 'thickness' applies to dimension 2 only");
 }
 
@@ -189,10 +168,7 @@ void PairGPDBond::coeff(int narg, char **arg)
     utils::bounds(FLERR, arg[0], 1, ntypes, ilo, ihi, error);
     utils::bounds(FLERR, arg[1], 1, ntypes, jlo, jhi, error);
     const int flag = strcmp(arg[2], "bond") == 0 ? 1 : 0;
-    for (int i = ilo; i <= ihi; i++)
-      for (int j = jlo; j <= jhi; j++) {
-        bond_flag[i][j] = bond_flag[j][i] = flag;
-      }
+    bond_flags.set(ilo, ihi, jlo, jhi, flag);
     return;
   }
 
@@ -288,22 +264,13 @@ void PairGPDBond::coeff(int narg, char **arg)
     }
     material_index[t] = idx;
   }
+  // every pair of types with a material is bonded until 'pair_coeff I J none'
+  bond_flags = gpd::TypePairTable<int>(ntypes, 0);
   for (int i = 1; i <= ntypes; i++)
     for (int j = 1; j <= ntypes; j++) {
       setflag[i][j] = 1;
-      bond_flag[i][j] = (material_index[i] >= 0 && material_index[j] >= 0) ? 1 : 0;
+      bond_flags(i, j) = (material_index[i] >= 0 && material_index[j] >= 0) ? 1 : 0;
     }
-}
-
-bool PairGPDBond::bonded(int itype, int jtype) const
-{
-  return bond_flag && bond_flag[itype][jtype] && material_index[itype] >= 0 && material_index[jtype] >= 0;
-}
-
-const gpd::Material *PairGPDBond::material_of_type(int itype) const
-{
-  const int k = material_index[itype];
-  return k >= 0 ? &materials[k] : nullptr;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -322,20 +289,22 @@ void PairGPDBond::init_style()
     for (int t = 1; t <= atom->ntypes; t++)
       if (material_index[t] >= 0 && !atom->mass_setflag[t])
         error->all(FLERR, "pair_style gpd/bond: set the mass of atom type {} (particle volume is m/rho)", t);
-  if (alpha_viscosity > 0.0 && !comm->ghost_velocity)
+  if (params.alpha_viscosity > 0.0 && !comm->ghost_velocity)
     error->all(FLERR, "pair_style gpd/bond viscosity needs ghost velocities: add 'comm_modify vel yes'");
 
-  kernel = std::make_unique<gpd::Kernel>(kernel_type, domain->dimension, h);
-  elastic.clear();
-  wave_speed.clear();
-  for (const auto &m : materials) {
-    elastic.push_back(gpd::elastic_constants(m, domain->dimension, plane_mode));
-    wave_speed.push_back(gpd::p_wave_speed(m, domain->dimension, plane_mode));
-  }
+  solid = std::make_unique<gpd::SolidModel>(params, domain->dimension, materials, material_index, bond_flags);
 
-  bonds = dynamic_cast<FixGPDBonds *>(modify->get_fix_by_id("GPD_BONDS"));
-  if (!bonds) bonds = dynamic_cast<FixGPDBonds *>(modify->add_fix("GPD_BONDS all GPD_BONDS"));
-  if (!bonds) error->all(FLERR, "pair_style gpd/bond: could not create its bond store fix");
+  // the bond store: bonds join the type pairs of the model closer than 2h; the pair keeps
+  // L_i and g_i there (they migrate with the atoms) and is told when an atom's bonds change
+  bonds = FixGPDBonds::instance(lmp);
+  gpd::TypePairTable<int> bonded(atom->ntypes, 0);
+  for (int a = 1; a <= atom->ntypes; a++)
+    for (int b = 1; b <= atom->ntypes; b++) bonded(a, b) = solid->bonded(a, b) ? 1 : 0;
+  bonds->configure(solid->bond_cutoff(), bonded);
+  col_correction = bonds->add_atom_column("correction", 9, 0.0);
+  col_stiffness = bonds->add_atom_column("stiffness", 1, 1.0);
+  stale_mask = bonds->add_atom_flag("correction_stale", true);
+  fragment_mask = bonds->add_atom_flag("fragment", false);
   cache_stamp = -1;
   // no perpetual neighbor list: bonded work walks the bond lists (the bond store asks for
   // an occasional list once, to create the bonds)
@@ -348,7 +317,7 @@ double PairGPDBond::init_one(int i, int j)
                "pair_style gpd/bond: atom type {} has no material; give 'pair_coeff * * <file> "
                "<one material per type>'",
                setflag[i][i] ? j : i);
-  return 2.0 * h;
+  return 2.0 * params.h;
 }
 
 /* ----------------------------------------------------------------------
@@ -357,8 +326,6 @@ double PairGPDBond::init_one(int i, int j)
 
 void PairGPDBond::setup()
 {
-  double cp = 0.0;
-  for (const double c : wave_speed) cp = std::max(cp, c);
   double vmax_local = 0.0;
   double **v = atom->v;
   for (int i = 0; i < atom->nlocal; i++)
@@ -366,13 +333,13 @@ void PairGPDBond::setup()
   double vmax = 0.0;
   MPI_Allreduce(&vmax_local, &vmax, 1, MPI_DOUBLE, MPI_MAX, world);
   vmax = std::sqrt(vmax);
-  // the hourglass springs stiffen the non-affine modes: cp * sqrt(1 + c/4) (eq. 15)
-  dt_stable = gpd::stable_time_step(dt_safety, h, cp * std::sqrt(1.0 + 0.25 * c_hourglass), vmax);
+  dt_stable = solid->stable_time_step(vmax);
   if (comm->me == 0)
     utils::logmesg(lmp,
                    "pair gpd/bond: h = {:.6g}, kernel {}, c_p = {:.6g}, |v|max = {:.6g}, stable "
                    "time step {:.6g} (safety {}), timestep {:.6g}\n",
-                   h, gpd::kernel_name(kernel_type), cp, vmax, dt_stable, dt_safety, update->dt);
+                   params.h, gpd::kernel_name(params.kernel), solid->max_wave_speed(), vmax, dt_stable,
+                   params.dt_safety, update->dt);
   if (update->dt > dt_stable)
     error->warning(FLERR, "pair gpd/bond: timestep {:.6g} exceeds the stable time step {:.6g}; reduce it",
                    update->dt, dt_stable);
@@ -380,20 +347,9 @@ void PairGPDBond::setup()
 
 /* ---------------------------------------------------------------------- */
 
-double PairGPDBond::thickness_factor() const
+double PairGPDBond::mass_of(int i) const
 {
-  return domain->dimension == 2 ? thickness : 1.0;
-}
-
-// Kernel measure of a particle: its volume in 3D, its area V/t in 2D, where the mass is
-// that of a slab of the given thickness t (decisions.rst).
-double PairGPDBond::particle_volume(int i) const
-{
-  const int t = atom->type[i];
-  const int k = material_index[t];
-  if (k < 0) return 0.0;
-  const double m = atom->rmass_flag ? atom->rmass[i] : atom->mass[t];
-  return m / (materials[k].density * thickness_factor());
+  return atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
 }
 
 void PairGPDBond::grow_work_arrays()
@@ -402,98 +358,63 @@ void PairGPDBond::grow_work_arrays()
   nmax = atom->nmax;
   memory->destroy(defgrad);
   memory->destroy(astress);
-  memory->destroy(volume);
-  memory->create(defgrad, nmax, 10, "pair:gpd_defgrad");
+  memory->destroy(fragment);
+  memory->destroy(measure);
+  memory->create(defgrad, nmax, 9, "pair:gpd_defgrad");
   memory->create(astress, nmax, 9, "pair:gpd_astress");
-  memory->create(volume, nmax, "pair:gpd_volume");
+  memory->create(fragment, nmax, "pair:gpd_fragment");
+  memory->create(measure, nmax, "pair:gpd_measure");
   cache_stamp = -1;
 }
 
-// Partner local indices (closest image), g_ij and k_ij: valid until the next reneighbor.
-void PairGPDBond::rebuild_cache(int dim)
+// Kernel measures of local and ghost atoms, g_ij and k_ij of every bond: valid until the
+// next reneighbouring (the partners' local indices come from the bond store).
+template <int D> void PairGPDBond::rebuild_cache()
 {
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
-  const int slots = bonds->maxbond;
-  for (int i = 0; i < nall; i++) volume[i] = particle_volume(i);
-
-  bond_j.assign((size_t) nlocal * slots, -1);
-  bond_g.assign((size_t) nlocal * slots * dim, 0.0);
-  bond_k.assign((size_t) nlocal * slots, 0.0);
-  const tagint *tag = atom->tag;
+  const int slots = bonds->slots();
   const int *type = atom->type;
+  for (int i = 0; i < nall; i++) measure[i] = solid->measure(mass_of(i), type[i]);
+
+  bond_g.assign((size_t) nlocal * slots * D, 0.0);
+  bond_k.assign((size_t) nlocal * slots, 0.0);
+  const gpd::BondTable t = bonds->table();
   for (int i = 0; i < nlocal; i++) {
-    const int n = bonds->npartner[i];
-    for (int k = 0; k < n; k++) {
-      int j = atom->map(bonds->partner[i][k]);
-      if (j < 0) {
-        if (bonds->omega[i][k] > 0.0)
-          error->one(FLERR,
-                     "pair gpd/bond: bond partner {} of atom {} is not known on this processor (the "
-                     "bond is longer than the ghost cutoff): if the run is stable, increase "
-                     "'comm_modify cutoff' or the neighbor skin; if it blew up, reduce the timestep "
-                     "(stable step {:.6g})",
-                     bonds->partner[i][k], tag[i], dt_stable);
-        continue;
-      }
-      j = domain->closest_image(i, j);
-      const size_t s = (size_t) i * slots + k;
-      bond_j[s] = j;
-      const double *X = &bonds->ref[i][3 * k];
-      double r0 = 0.0;
-      for (int d = 0; d < dim; d++) r0 += X[d] * X[d];
-      r0 = std::sqrt(r0);
-      const double dWdr = kernel->derivative(r0);
-      for (int d = 0; d < dim; d++) bond_g[s * dim + d] = volume[j] * dWdr * X[d] / r0;
-      const gpd::Material *mi = material_of_type(type[i]);
-      const gpd::Material *mj = material_of_type(type[j]);
-      if (mi && mj)
-        bond_k[s] = thickness_factor() *
-            gpd::hourglass_stiffness(c_hourglass, mi->youngs, mj->youngs, volume[i], volume[j],
-                                     kernel->value(r0), r0);
+    for (int k = 0; k < t.bonds(i); k++) {
+      const int j = t.partner_of(i, k);
+      if (j < 0) continue;
+      const size_t s = t.slot(i, k);
+      const double r0 = t.ref_length(i, k);
+      gpd::kernel_gradient_weighted<D>(solid->kernel(), measure[j], t.X(i, k), r0, &bond_g[s * D]);
+      bond_k[s] = solid->hourglass_stiffness(type[i], type[j], measure[i], measure[j], r0);
     }
   }
   cache_nlocal = nlocal;
-  cache_slots = slots;
-  cache_stamp = bonds->topology_stamp;
+  cache_stamp = bonds->topology_stamp();
 }
 
-// L_i = M_i^-1 for particles whose bonds changed (eq. 4); the rest keep theirs.
+// L_i = M_i^-1 and g_i = 1 - D_i^f for particles whose bonds changed (eqs. 4, 10c); the rest
+// keep theirs.
 template <int D> void PairGPDBond::update_corrections()
 {
   const int nlocal = atom->nlocal;
-  const int slots = cache_slots;
+  const gpd::BondTable t = bonds->table();
+  double *lcorr = bonds->atom_column(col_correction);
+  double *stiffness = bonds->atom_column(col_stiffness);
   for (int i = 0; i < nlocal; i++) {
-    int &st = bonds->state[i];
-    if (!(st & FixGPDBonds::CORRECTION_STALE)) continue;
-    gpd::Mat<D> M = gpd::Mat<D>::Zero();
-    double wsum = 0.0, wdamaged = 0.0;    // fracture damage D_i^f, eq. (26): flaw faces excluded
-    for (int k = 0; k < bonds->npartner[i]; k++) {
-      if (!(bonds->bondbits[i][k] & FixGPDBonds::FLAW)) {
-        const double *Xr = &bonds->ref[i][3 * k];
-        const double w = kernel->value(std::sqrt(Xr[0] * Xr[0] + Xr[1] * Xr[1] + Xr[2] * Xr[2]));
-        wsum += w;
-        wdamaged += (1.0 - bonds->omega[i][k]) * w;
-      }
-      const size_t s = (size_t) i * slots + k;
-      if (bond_j[s] < 0) continue;
-      const gpd::Vec<D> g = Eigen::Map<const gpd::Vec<D>>(&bond_g[s * D]);
-      const gpd::Vec<D> X = Eigen::Map<const gpd::Vec<D>>(&bonds->ref[i][3 * k]);
-      gpd::add_to_shape_matrix<D>(M, bonds->omega[i][k], g, X);
-    }
+    if (!bonds->flag(i, stale_mask)) continue;
+    const gpd::Mat<D> M = gpd::shape_matrix<D>(t, bond_g.data(), i);
     gpd::Mat<D> L;
-    const bool ok = has_material(atom->type[i]) && gpd::correction_from_shape<D>(M, L);
+    const bool ok = solid->has_material(atom->type[i]) && gpd::correction_from_shape<D>(M, L);
     if (!ok) L.setZero();
-    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Lfull(bonds->lcorr[i]);
-    Lfull.setZero();
-    Lfull.topLeftCorner<D, D>() = L;
-    // stiffness factor g_i = 1 - D_i^f of the damaged law (eq. 10c)
-    bonds->stiffness[i] = wsum > 0.0 ? std::max(0.0, 1.0 - wdamaged / wsum) : 1.0;
-    st &= ~FixGPDBonds::CORRECTION_STALE;
+    gpd::store_correction<D>(L, lcorr + 9 * (size_t) i);
+    stiffness[i] = gpd::stiffness_factor(t, i, solid->kernel());
+    bonds->clear_flag(i, stale_mask);
     if (ok)
-      st &= ~FixGPDBonds::FRAGMENT;
+      bonds->clear_flag(i, fragment_mask);
     else
-      st |= FixGPDBonds::FRAGMENT;
+      bonds->set_flag(i, fragment_mask);
   }
 }
 
@@ -505,134 +426,94 @@ void PairGPDBond::compute(int eflag, int vflag)
   state_ready = false;
   if (!bonds || !bonds->created()) return;
   if (domain->dimension == 2)
-    compute_dim<2>(eflag, vflag);
+    compute_dim<2>();
   else
-    compute_dim<3>(eflag, vflag);
+    compute_dim<3>();
   state_ready = true;
 }
 
-template <int D> void PairGPDBond::compute_dim(int /*eflag*/, int /*vflag*/)
+template <int D> void PairGPDBond::compute_dim()
 {
   using Vec = gpd::Vec<D>;
   using Mat = gpd::Mat<D>;
-  constexpr int DD = D * D;
 
   grow_work_arrays();
-  if (cache_stamp != bonds->topology_stamp || cache_nlocal != atom->nlocal || cache_slots != bonds->maxbond)
-    rebuild_cache(D);
+  if (cache_stamp != bonds->topology_stamp() || cache_nlocal != atom->nlocal) rebuild_cache<D>();
   update_corrections<D>();
 
-  double **x = atom->x;
+  const gpd::BondTable t = bonds->table();
+  const double *x = atom->x[0];
   double **v = atom->v;
   double **f = atom->f;
   const int *type = atom->type;
   const int nlocal = atom->nlocal;
-  const int slots = cache_slots;
-  const int *npartner = bonds->npartner;
-  double **ref = bonds->ref;
-  double **omega = bonds->omega;
+  const double *lcorr = bonds->atom_column(col_correction);
+  const double *stiffness = bonds->atom_column(col_stiffness);
+  const double *g = bond_g.data();
+  auto tally = [&](int i) {
+    return [this, i](int, const Vec &xij, const Vec &fij) {
+      if (vflag_either) tally_bond_virial<D>(i, xij, fij);
+    };
+  };
 
   // pass 1: deformation gradient, eq. (6); fragments and non-GPD particles carry F = I
   for (int i = 0; i < nlocal; i++) {
-    double *Fi = defgrad[i];
-    const bool frag = !has_material(type[i]) || (bonds->state[i] & FixGPDBonds::FRAGMENT);
-    if (frag) {
-      store<D>(Mat::Identity(), Fi);
-      Fi[DD] = 1.0;
+    fragment[i] = !solid->has_material(type[i]) || bonds->flag(i, fragment_mask);
+    if (fragment[i]) {
+      gpd::store_block<D>(Mat::Identity(), defgrad[i]);
       continue;
     }
-    const Vec xi = Eigen::Map<const Vec>(x[i]);
-    Mat G = Mat::Zero();
-    for (int k = 0; k < npartner[i]; k++) {
-      const size_t s = (size_t) i * slots + k;
-      const int j = bond_j[s];
-      if (j < 0 || omega[i][k] == 0.0) continue;
-      const Vec xij = Eigen::Map<const Vec>(x[j]) - xi;
-      gpd::add_to_deformation_sum<D>(G, omega[i][k], xij, Eigen::Map<const Vec>(&bond_g[s * D]));
-    }
-    const Mat F = gpd::deformation_gradient<D>(G, load_l<D>(bonds->lcorr[i]));
+    const Mat F = gpd::particle_deformation_gradient<D>(t, g, x, i, gpd::load_correction<D>(lcorr + 9 * (size_t) i));
     if (!F.allFinite())
       error->one(FLERR,
                  "pair gpd/bond: non-finite deformation gradient at atom {} on step {}: the run is "
                  "unstable; reduce the timestep (stable step {:.6g})",
                  atom->tag[i], update->ntimestep, dt_stable);
-    store<D>(F, Fi);
-    Fi[DD] = 0.0;
+    gpd::store_block<D>(F, defgrad[i]);
   }
-  comm_mode = COMM_DEFGRAD;
-  comm->forward_comm(this, DD + 1);
+  comm_fields.clear();
+  comm_fields.add(defgrad[0], 9, D * D);
+  comm_fields.add(fragment, 1, 1);
+  comm->forward_comm(this, comm_fields.width());
 
   // pass 2: stress P (eq. 9) and hourglass stress (eq. 13) -> A = (P + P_hg) L
   for (int i = 0; i < nlocal; i++) {
-    double *Ai = astress[i];
-    if (defgrad[i][DD] != 0.0) {
-      store<D>(Mat::Zero(), Ai);
+    if (fragment[i]) {
+      gpd::store_block<D>(Mat::Zero(), astress[i]);
       continue;
     }
-    const Mat Fi = load<D>(defgrad[i]);
-    const int mat = material_index[type[i]];
+    const Mat Fi = gpd::load_block<D>(defgrad[i]);
     Mat P;
     double w = 0.0;
-    gpd::svk_piola<D>(Fi, elastic[mat], P, w, bonds->stiffness[i]);
-    const Vec xi = Eigen::Map<const Vec>(x[i]);
-    Mat Q = Mat::Zero();
-    Vec fhg = Vec::Zero();
-    double ehg = 0.0;
-    for (int k = 0; k < npartner[i]; k++) {
-      const size_t s = (size_t) i * slots + k;
-      const int j = bond_j[s];
-      if (j < 0 || omega[i][k] == 0.0 || bond_k[s] == 0.0 || defgrad[j][DD] != 0.0) continue;
-      const Vec X = Eigen::Map<const Vec>(&ref[i][3 * k]);
-      const Vec xij = Eigen::Map<const Vec>(x[j]) - xi;
-      const Vec e = gpd::hourglass_error<D>(xij, X, Fi, load<D>(defgrad[j]));
-      const double kw = omega[i][k] * bond_k[s];
-      Q.noalias() += kw * e * X.transpose();
-      ehg += 0.25 * kw * e.squaredNorm();    // each bond is seen from both ends
-      // the direct hourglass bond force k e (eq. 12) is applied here, where e is known
-      const Vec fij = kw * e;
-      fhg += fij;
-      if (vflag_either) tally_bond_virial<D>(i, xij, fij);
-    }
-    for (int d = 0; d < D; d++) f[i][d] += fhg[d];
-    const double Vi = thickness_factor() * volume[i];
-    P -= Q / (2.0 * Vi);
-    store<D>(P * load_l<D>(bonds->lcorr[i]), Ai);
+    solid->piola<D>(Fi, type[i], stiffness[i], P, w);
+    // the direct hourglass bond force k e (eq. 12) is applied here, where e is known
+    const gpd::HourglassSums<D> hg =
+        gpd::hourglass_sums<D>(t, bond_k.data(), x, defgrad[0], 9, fragment, i, Fi, tally(i));
+    for (int d = 0; d < D; d++) f[i][d] += hg.force[d];
+    const double Vi = solid->thickness_factor() * measure[i];
+    P -= hg.Q / (2.0 * Vi);
+    gpd::store_block<D>(P * gpd::load_correction<D>(lcorr + 9 * (size_t) i), astress[i]);
     if (eflag_either) {
-      const double e = Vi * w + ehg;
+      const double e = Vi * w + hg.energy;
       if (eflag_global) eng_vdwl += e;
       if (eflag_atom) eatom[i] += e;
     }
   }
-  comm_mode = COMM_ASTRESS;
-  comm->forward_comm(this, DD);
+  comm_fields.clear();
+  comm_fields.add(astress[0], 9, D * D);
+  comm->forward_comm(this, comm_fields.width());
 
-  // pass 3: pairwise antisymmetric bond forces, eq. (11), hourglass (eq. 12), viscosity (eq. 16)
+  // pass 3: pairwise antisymmetric bond forces, eq. (11), viscosity (eq. 16)
+  const bool viscous = solid->viscous();
   for (int i = 0; i < nlocal; i++) {
-    if (!has_material(type[i])) continue;
-    const Vec xi = Eigen::Map<const Vec>(x[i]);
-    const Mat Ai = load<D>(astress[i]);
-    const double Vi = thickness_factor() * volume[i];
-    const int mat_i = material_index[type[i]];
-    const gpd::Material &mi = materials[mat_i];
-    Vec fi = Vec::Zero();
-    for (int k = 0; k < npartner[i]; k++) {
-      const size_t s = (size_t) i * slots + k;
-      const int j = bond_j[s];
-      const double om = omega[i][k];
-      if (j < 0 || om == 0.0) continue;
-      const Vec g = Eigen::Map<const Vec>(&bond_g[s * D]);
-      const Vec xij = Eigen::Map<const Vec>(x[j]) - xi;
-      Vec fij = gpd::stress_bond_force<D>(om, Vi, Ai, load<D>(astress[j]), g);
-      if (alpha_viscosity > 0.0) {
-        const int mat_j = material_index[type[j]];
-        const double rho = 0.5 * (mi.density + materials[mat_j].density);
-        const double c = 0.5 * (wave_speed[mat_i] + wave_speed[mat_j]);
-        const Vec vij = Eigen::Map<const Vec>(v[j]) - Eigen::Map<const Vec>(v[i]);
-        fij += gpd::viscous_bond_force<D>(alpha_viscosity, rho, c, h, om, Vi, g.norm(), xij, vij);
-      }
-      fi += fij;
-      if (vflag_either) tally_bond_virial<D>(i, xij, fij);
-    }
+    if (!solid->has_material(type[i])) continue;
+    const double Vi = solid->thickness_factor() * measure[i];
+    auto viscosity = [&](int j, const Vec &gij, const Vec &xij, Vec &fij) {
+      if (!viscous) return;
+      const Vec vij = Eigen::Map<const Vec>(v[j]) - Eigen::Map<const Vec>(v[i]);
+      fij += solid->viscous_force<D>(type[i], type[j], Vi, gij.norm(), xij, vij);
+    };
+    const Vec fi = gpd::particle_bond_forces<D>(t, g, x, astress[0], 9, i, Vi, viscosity, tally(i));
     for (int d = 0; d < D; d++) f[i][d] += fi[d];
   }
 }
@@ -655,96 +536,56 @@ template <int D> void PairGPDBond::tally_bond_virial(int i, const gpd::Vec<D> &x
     for (int c = 0; c < 6; c++) vatom[i][c] += vv[c];
 }
 
-template void PairGPDBond::compute_dim<2>(int, int);
-template void PairGPDBond::compute_dim<3>(int, int);
-
 /* ---------------------------------------------------------------------- */
 
 int PairGPDBond::pack_forward_comm(int n, int *list, double *buf, int, int *)
 {
-  const int D = domain->dimension;
-  int m = 0;
-  if (comm_mode == COMM_DEFGRAD) {
-    const int w = D * D + 1;
-    for (int ii = 0; ii < n; ii++) {
-      const double *src = defgrad[list[ii]];
-      for (int c = 0; c < w; c++) buf[m++] = src[c];
-    }
-  } else {
-    const int w = D * D;
-    for (int ii = 0; ii < n; ii++) {
-      const double *src = astress[list[ii]];
-      for (int c = 0; c < w; c++) buf[m++] = src[c];
-    }
-  }
-  return m;
+  return comm_fields.pack(n, list, buf);
 }
 
 void PairGPDBond::unpack_forward_comm(int n, int first, double *buf)
 {
-  const int D = domain->dimension;
-  const int last = first + n;
-  int m = 0;
-  if (comm_mode == COMM_DEFGRAD) {
-    const int w = D * D + 1;
-    for (int i = first; i < last; i++)
-      for (int c = 0; c < w; c++) defgrad[i][c] = buf[m++];
-  } else {
-    const int w = D * D;
-    for (int i = first; i < last; i++)
-      for (int c = 0; c < w; c++) astress[i][c] = buf[m++];
-  }
+  comm_fields.unpack(n, first, buf);
 }
 
 /* ---------------------------------------------------------------------- */
 
-void PairGPDBond::deformation_gradient(int i, double F[9]) const
+GPDSolidState PairGPDBond::state() const
 {
-  const int D = domain->dimension;
-  for (int c = 0; c < 9; c++) F[c] = 0.0;
-  F[8] = 1.0;
-  for (int a = 0; a < D; a++)
-    for (int b = 0; b < D; b++) F[3 * a + b] = defgrad[i][D * a + b];
+  GPDSolidState s;
+  s.model = solid.get();
+  s.dim = domain->dimension;
+  s.F = defgrad ? defgrad[0] : nullptr;
+  s.fragment = fragment;
+  s.stiffness = bonds ? bonds->atom_column(col_stiffness) : nullptr;
+  s.measure = measure;
+  s.valid = state_ready;
+  return s;
 }
 
-void PairGPDBond::cauchy_stress(int i, double sigma[6]) const
+void GPDSolidState::deformation_gradient(int i, double F9[9]) const
+{
+  for (int c = 0; c < 9; c++) F9[c] = 0.0;
+  F9[8] = 1.0;
+  for (int a = 0; a < dim; a++)
+    for (int b = 0; b < dim; b++) F9[3 * a + b] = F[9 * (size_t) i + dim * a + b];
+}
+
+void GPDSolidState::cauchy_stress(int i, int type, double sigma[6]) const
 {
   for (int c = 0; c < 6; c++) sigma[c] = 0.0;
-  const int D = domain->dimension;
-  if (defgrad[i][D * D] != 0.0) return;    // fragment or not a GPD particle
-  const auto &c = elastic[material_index[atom->type[i]]];
-  const double g = bonds->stiffness[i];
-  gpd::Mat3 s;
-  if (D == 2)
-    s = gpd::svk_cauchy<2>(load<2>(defgrad[i]), c, g);
-  else
-    s = gpd::svk_cauchy<3>(load<3>(defgrad[i]), c, g);
+  if (fragment[i]) return;    // fragment or not a GPD particle
+  const double *Fi = F + 9 * (size_t) i;
+  const gpd::Mat3 s = dim == 2 ? model->cauchy<2>(gpd::load_block<2>(Fi), type, stiffness[i])
+                               : model->cauchy<3>(gpd::load_block<3>(Fi), type, stiffness[i]);
   const gpd::Voigt6 vgt = gpd::to_voigt(s);
   for (int k = 0; k < 6; k++) sigma[k] = vgt[k];
-}
-
-double PairGPDBond::reference_volume(int i) const
-{
-  return thickness_factor() * particle_volume(i);
-}
-
-int PairGPDBond::intact_bonds(int i) const
-{
-  int n = 0;
-  for (int k = 0; k < bonds->npartner[i]; k++)
-    if (bonds->omega[i][k] > 0.0) ++n;
-  return n;
-}
-
-bool PairGPDBond::is_fragment(int i) const
-{
-  return (bonds->state[i] & FixGPDBonds::FRAGMENT) != 0;
 }
 
 void *PairGPDBond::extract(const char *name, int &dim)
 {
   dim = 0;
-  if (strcmp(name, "h") == 0) return (void *) &h;
+  if (strcmp(name, "h") == 0) return (void *) &params.h;
   if (strcmp(name, "dt_stable") == 0) return (void *) &dt_stable;
   return nullptr;
 }
@@ -755,38 +596,32 @@ void *PairGPDBond::extract(const char *name, int &dim)
 
 void PairGPDBond::write_restart_settings(FILE *fp)
 {
-  const int kt = kernel_type == gpd::KernelType::CubicSpline ? 0 : 1;
-  const int pm = plane_mode == gpd::PlaneMode::Strain ? 0 : 1;
-  fwrite(&h, sizeof(double), 1, fp);
+  const int kt = params.kernel == gpd::KernelType::CubicSpline ? 0 : 1;
+  const int pm = params.plane == gpd::PlaneMode::Strain ? 0 : 1;
+  fwrite(&params.h, sizeof(double), 1, fp);
   fwrite(&kt, sizeof(int), 1, fp);
   fwrite(&pm, sizeof(int), 1, fp);
-  fwrite(&thickness, sizeof(double), 1, fp);
-  fwrite(&c_hourglass, sizeof(double), 1, fp);
-  fwrite(&alpha_viscosity, sizeof(double), 1, fp);
-  fwrite(&dt_safety, sizeof(double), 1, fp);
+  fwrite(&params.thickness, sizeof(double), 1, fp);
+  fwrite(&params.c_hourglass, sizeof(double), 1, fp);
+  fwrite(&params.alpha_viscosity, sizeof(double), 1, fp);
+  fwrite(&params.dt_safety, sizeof(double), 1, fp);
 }
 
 void PairGPDBond::read_restart_settings(FILE *fp)
 {
   int kt = 0, pm = 0;
+  double *vals[] = {&params.h, &params.thickness, &params.c_hourglass, &params.alpha_viscosity, &params.dt_safety};
   if (comm->me == 0) {
-    utils::sfread(FLERR, &h, sizeof(double), 1, fp, nullptr, error);
+    utils::sfread(FLERR, vals[0], sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &kt, sizeof(int), 1, fp, nullptr, error);
     utils::sfread(FLERR, &pm, sizeof(int), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &thickness, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &c_hourglass, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &alpha_viscosity, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &dt_safety, sizeof(double), 1, fp, nullptr, error);
+    for (int k = 1; k < 5; k++) utils::sfread(FLERR, vals[k], sizeof(double), 1, fp, nullptr, error);
   }
-  MPI_Bcast(&h, 1, MPI_DOUBLE, 0, world);
+  for (double *p : vals) MPI_Bcast(p, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&kt, 1, MPI_INT, 0, world);
   MPI_Bcast(&pm, 1, MPI_INT, 0, world);
-  MPI_Bcast(&thickness, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&c_hourglass, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&alpha_viscosity, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&dt_safety, 1, MPI_DOUBLE, 0, world);
-  kernel_type = kt == 0 ? gpd::KernelType::CubicSpline : gpd::KernelType::WendlandC2;
-  plane_mode = pm == 0 ? gpd::PlaneMode::Strain : gpd::PlaneMode::Stress;
+  params.kernel = kt == 0 ? gpd::KernelType::CubicSpline : gpd::KernelType::WendlandC2;
+  params.plane = pm == 0 ? gpd::PlaneMode::Strain : gpd::PlaneMode::Stress;
 }
 
 void PairGPDBond::write_restart(FILE *fp)
@@ -798,14 +633,14 @@ void PairGPDBond::write_restart(FILE *fp)
     const int len = (int) m.name.size();
     fwrite(&len, sizeof(int), 1, fp);
     fwrite(m.name.data(), sizeof(char), len, fp);
-    const double vals[10] = {m.density, m.youngs, m.poisson, m.sigma_c, m.m_b,
-                             m.s,       m.a,      m.sigma_t, m.fracture_energy, 0.0};
+    const double vals[10] = {m.density, m.youngs, m.poisson, m.hb.sigma_c, m.hb.m_b,
+                             m.hb.s,    m.hb.a,   m.sigma_t, m.fracture_energy, 0.0};
     fwrite(vals, sizeof(double), 10, fp);
   }
   const int n = atom->ntypes;
   for (int i = 1; i <= n; i++) fwrite(&material_index[i], sizeof(int), 1, fp);
   for (int i = 1; i <= n; i++)
-    for (int j = 1; j <= n; j++) fwrite(&bond_flag[i][j], sizeof(int), 1, fp);
+    for (int j = 1; j <= n; j++) fwrite(&bond_flags(i, j), sizeof(int), 1, fp);
 }
 
 void PairGPDBond::read_restart(FILE *fp)
@@ -830,10 +665,10 @@ void PairGPDBond::read_restart(FILE *fp)
     m.density = vals[0];
     m.youngs = vals[1];
     m.poisson = vals[2];
-    m.sigma_c = vals[3];
-    m.m_b = vals[4];
-    m.s = vals[5];
-    m.a = vals[6];
+    m.hb.sigma_c = vals[3];
+    m.hb.m_b = vals[4];
+    m.hb.s = vals[5];
+    m.hb.a = vals[6];
     m.sigma_t = vals[7];
     m.fracture_energy = vals[8];
   }
@@ -844,16 +679,15 @@ void PairGPDBond::read_restart(FILE *fp)
   }
   for (int i = 1; i <= n; i++)
     for (int j = 1; j <= n; j++) {
-      if (me == 0) utils::sfread(FLERR, &bond_flag[i][j], sizeof(int), 1, fp, nullptr, error);
-      MPI_Bcast(&bond_flag[i][j], 1, MPI_INT, 0, world);
+      if (me == 0) utils::sfread(FLERR, &bond_flags(i, j), sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&bond_flags(i, j), 1, MPI_INT, 0, world);
       setflag[i][j] = 1;
     }
 }
 
 double PairGPDBond::memory_usage()
 {
-  double bytes = (double) nmax * (10 + 9 + 1) * sizeof(double);
-  bytes += (double) bond_j.capacity() * sizeof(int);
+  double bytes = (double) nmax * ((9 + 9 + 1) * sizeof(double) + sizeof(int));
   bytes += (double) (bond_g.capacity() + bond_k.capacity()) * sizeof(double);
   return bytes;
 }

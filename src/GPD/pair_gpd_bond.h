@@ -13,9 +13,11 @@ PairStyle(gpd/bond,PairGPDBond);
 
 #include "pair.h"
 
-#include "elastic.h"
-#include "kernel.h"
+#include "gpd_comm.h"
+
 #include "material.h"
+#include "solid_model.h"
+#include "type_pair_table.h"
 
 #include <memory>
 #include <string>
@@ -23,12 +25,33 @@ PairStyle(gpd/bond,PairGPDBond);
 
 namespace LAMMPS_NS {
 
+// Per-atom state of the solid after the last force evaluation, for the fixes and computes of
+// the package: local and ghost atoms, except the stiffness factor (local atoms).
+struct GPDSolidState {
+  const gpd::SolidModel *model = nullptr;
+  int dim = 0;
+  const double *F = nullptr;           // deformation gradient, D x D row-major, rows of 9
+  const int *fragment = nullptr;       // 1: free fragment or no material (F = I, no stress)
+  const double *stiffness = nullptr;   // g_i = 1 - D_i^f (eq. 10c)
+  const double *measure = nullptr;     // kernel measure of eqs. 4-6 (area in 2D, volume in 3D)
+  bool valid = false;
+
+  // Cauchy stress of the damaged law (eqs. 10, 10a), Voigt xx yy zz xy xz yz; zero for a
+  // fragment. Local atoms.
+  void cauchy_stress(int i, int type, double sigma[6]) const;
+  void deformation_gradient(int i, double F9[9]) const;    // row-major 3x3
+};
+
 // Elastic solid from corrected SPH over fixed virtual bonds (doc/pair_gpd_bond.rst). The
-// class gathers atom data, calls the physics in core/, and scatters forces and energy.
+// class gathers atom data, runs the passes of core/corrected_sph.h with its solid model
+// (core/solid_model.h), and scatters forces, energy and virial.
 class PairGPDBond : public Pair {
  public:
   PairGPDBond(class LAMMPS *);
   ~PairGPDBond() override;
+
+  // the gpd/bond pair style of this LAMMPS instance, nullptr if there is none
+  static PairGPDBond *find(class LAMMPS *);
 
   void compute(int, int) override;
   void settings(int, char **) override;
@@ -45,71 +68,44 @@ class PairGPDBond : public Pair {
   void *extract(const char *, int &) override;
   double memory_usage() override;
 
-  // queried by the bond store and by fixes/computes of the package
-  double bond_cutoff() const { return 2.0 * h; }
-  bool has_material(int itype) const { return material_index[itype] >= 0; }
-  bool bonded(int itype, int jtype) const;
-  const gpd::Material *material_of_type(int itype) const;
-  class FixGPDBonds *bond_store() const { return bonds; }
-
-  // per-atom state of the last force evaluation (local atoms)
-  bool state_valid() const { return state_ready; }
-  void deformation_gradient(int i, double F[9]) const;    // row-major 3x3
-  void cauchy_stress(int i, double sigma[6]) const;    // xx yy zz xy xz yz, damaged law (eq. 10a)
-  double reference_volume(int i) const;
-  double kernel_measure(int i) const { return particle_volume(i); }    // V_i of the kernel sums
-  int intact_bonds(int i) const;
-  bool is_fragment(int i) const;
-  double stable_timestep() const { return dt_stable; }
-  // local index of the partner image of bond k of local atom i, valid after this step's
-  // force evaluation; -1 when the partner is not known
-  int partner_index(int i, int k) const { return bond_j[(size_t) i * cache_slots + k]; }
-  double kernel_value(double r) const { return kernel->value(r); }
+  // the solid model (valid after init) and the state of the last force evaluation
+  const gpd::SolidModel &model() const { return *solid; }
+  bool has_model() const { return (bool) solid; }
+  GPDSolidState state() const;
 
  protected:
-  // settings
-  double h;
-  gpd::KernelType kernel_type;
-  gpd::PlaneMode plane_mode;
-  double thickness;
-  double c_hourglass;
-  double alpha_viscosity;
-  double dt_safety;
-  std::unique_ptr<gpd::Kernel> kernel;
-
-  // materials: material_index[type] into materials, -1 for NULL types
-  std::vector<gpd::Material> materials;
-  std::vector<int> material_index;
-  std::vector<gpd::ElasticConstants> elastic;    // per material
-  std::vector<double> wave_speed;                 // per material: c_p of the in-plane law
-  int **bond_flag;                                // [itype][jtype] 1 if bonded
+  gpd::SolidSettings params;
+  std::vector<gpd::Material> materials;    // the materials in use
+  std::vector<int> material_index;         // per type: index into materials, -1 for NULL
+  gpd::TypePairTable<int> bond_flags;      // pair_coeff I J none|bond
+  std::unique_ptr<gpd::SolidModel> solid;
 
   class FixGPDBonds *bonds;
+  int col_correction, col_stiffness;    // the store's per-atom columns L_i (9) and g_i
+  int stale_mask, fragment_mask;        // the store's per-atom flags
   double dt_stable;
   bool state_ready;
 
   // per-atom work arrays (local + ghost)
   int nmax;
-  double **defgrad;     // F_i, DxD row-major (+1 slot: fragment flag) for communication
-  double **astress;     // A_i = (P_i + P_hg,i) L_i, DxD row-major
-  double *volume;       // V_i = m_i / rho
-  int comm_mode;        // which array forward comm carries
+  double **defgrad;    // F_i, D x D row-major in rows of 9
+  double **astress;    // A_i = (P_i + P_hg,i) L_i, D x D row-major in rows of 9
+  int *fragment;       // 1 for free fragments and particles without material
+  double *measure;     // kernel measure of each particle
+  GPDCommFields comm_fields;
 
-  // per-bond cache, rebuilt when partners' local indices may have changed
-  int cache_stamp;
-  int cache_nlocal, cache_slots;
-  std::vector<int> bond_j;          // local index of the partner image, -1 if broken/absent
-  std::vector<double> bond_g;       // g_ij = V_j gradW(X_ij), D per slot
-  std::vector<double> bond_k;       // hourglass stiffness k_ij
+  // per-bond cache of the local atoms, rebuilt when partners' local indices may have changed
+  int cache_stamp, cache_nlocal;
+  std::vector<double> bond_g;    // g_ij = V_j gradW(X_ij), D per slot
+  std::vector<double> bond_k;    // hourglass stiffness k_ij
 
   void allocate();
   void grow_work_arrays();
-  void rebuild_cache(int dim);
-  template <int D> void compute_dim(int eflag, int vflag);
+  template <int D> void rebuild_cache();
   template <int D> void update_corrections();
+  template <int D> void compute_dim();
   template <int D> void tally_bond_virial(int i, const gpd::Vec<D> &xij, const gpd::Vec<D> &fij);
-  double particle_volume(int i) const;
-  double thickness_factor() const;    // t in 2D, 1 in 3D
+  double mass_of(int i) const;
 };
 
 }    // namespace LAMMPS_NS

@@ -215,3 +215,48 @@ TEST(BodyContact, SurfaceNormalOfALatticeBlock)
   EXPECT_GT(c.sharpness, point(5, 0).sharpness);
   EXPECT_FALSE(point(5, 3).defined());
 }
+
+// ---- the contact pair helpers of fix gpd/friction (theory §4.1) ----------------------
+
+TEST(ContactPair, SharedMassReducedPrescribedAndShared)
+{
+  // free pair: reduced mass, divided by the larger contact count
+  EXPECT_DOUBLE_EQ(gpd::shared_contact_mass(2.0, 6.0, false, false, 1.0, 1.0), 1.5);
+  EXPECT_DOUBLE_EQ(gpd::shared_contact_mass(2.0, 6.0, false, false, 3.0, 2.0), 0.5);
+  EXPECT_DOUBLE_EQ(gpd::shared_contact_mass(2.0, 6.0, false, false, 0.0, 0.0), 1.5);    // at least one
+  // prescribed partner: infinite mass, the free one's mass and count
+  EXPECT_DOUBLE_EQ(gpd::shared_contact_mass(2.0, 6.0, true, false, 9.0, 2.0), 3.0);
+  EXPECT_DOUBLE_EQ(gpd::shared_contact_mass(2.0, 6.0, false, true, 4.0, 9.0), 0.5);
+  // symmetric in i, j
+  EXPECT_EQ(gpd::shared_contact_mass(2.0, 6.0, false, true, 4.0, 9.0), gpd::shared_contact_mass(6.0, 2.0, true, false, 9.0, 4.0));
+}
+
+TEST(ContactPair, CrackFacesTouchWithinTheBand)
+{
+  EXPECT_TRUE(gpd::crack_faces_touch(0.99, 1.0));
+  EXPECT_TRUE(gpd::crack_faces_touch(1.0, 1.0));
+  EXPECT_TRUE(gpd::crack_faces_touch(1.0019, 1.0));      // (1 + 1e-3)^2 = 1.002001
+  EXPECT_FALSE(gpd::crack_faces_touch(1.0021, 1.0));
+  EXPECT_FALSE(gpd::crack_faces_touch(0.0, 1.0));        // coincident: no normal
+}
+
+TEST(ContactPair, FrictionalWorkOfASlippingPairIsMuKTimesNormalForceTimesSlide)
+{
+  gpd::FrictionLaw law;
+  law.mu_s = 0.5;
+  law.mu_k = 0.3;
+  const double m = 2.0, dt = 1e-3;
+  const gpd::Vec<2> n(0.0, 1.0);
+  const gpd::Vec<2> w(4.0, -0.5);    // approaching and sliding fast: slips
+  const auto c = gpd::ideal_plastic_contact<2>(law, m, dt, n, w, 0.0);
+  ASSERT_EQ(c.mode, gpd::ContactMode::Slip);
+  // the tangential velocity left after the step: 4 - dt F_t / m; work = F_t * slide * dt
+  const double ft = 0.3 * c.normal;
+  const double slide = 4.0 - dt * ft / m;
+  EXPECT_NEAR(gpd::frictional_work<2>(c, w, n, m, dt), ft * slide * dt, 1e-12 * ft * slide * dt);
+  // a sticking pair stops within the step: no sliding left, no work
+  const gpd::Vec<2> slow(1e-4, -0.5);
+  const auto s = gpd::ideal_plastic_contact<2>(law, m, dt, n, slow, 0.0);
+  ASSERT_EQ(s.mode, gpd::ContactMode::Stick);
+  EXPECT_NEAR(gpd::frictional_work<2>(s, slow, n, m, dt), 0.0, 1e-18);
+}

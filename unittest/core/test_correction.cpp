@@ -1,7 +1,9 @@
 // Corrected-gradient / deformation-gradient tests: the linear patch test on lattice
 // blocks (every particle, including corners, edges and faces), on irregular clouds with
-// broken bonds, and the free-fragment detection.
-#include "correction.h"
+// broken bonds, and the free-fragment detection. The patch tests run the passes of
+// corrected_sph.h over a bond table, as pair gpd/bond does.
+#include "bond_cloud.h"
+#include "corrected_sph.h"
 #include "kernel.h"
 
 #include <gtest/gtest.h>
@@ -89,8 +91,8 @@ template <int D> std::vector<Mat<D>> affine_maps(std::mt19937 &rng)
   return maps;
 }
 
-// For every particle: M, L, then F for each affine map; F must equal A. Bonds are all
-// pairs with |X_ij| < 2h; omega(i, j) lets the caller break bonds.
+// For every particle: M, L, then F for each affine map, with the pair's passes over the bond
+// table; F must equal A. Bonds are all pairs with |X_ij| < 2h; omega(i, j) = 0 breaks one.
 template <int D, class Omega>
 void patch_test(const std::vector<Vec<D>> &X, const std::vector<double> &V, const Kernel &W,
                 Omega omega, std::mt19937 &rng, const std::string &name, double tol = 1e-10)
@@ -98,33 +100,19 @@ void patch_test(const std::vector<Vec<D>> &X, const std::vector<double> &V, cons
   const std::vector<Mat<D>> maps = affine_maps<D>(rng);
   Vec<D> b;
   for (int a = 0; a < D; ++a) b[a] = 0.37 * (a + 1) - 1.1;
+  const gpd_test::BondCloud<D> cloud(X, V, W, [&](int i, int j) { return omega(i, j) == 0.0; });
+  const gpd::BondTable t = cloud.table();
   const int n = static_cast<int>(X.size());
   int checked = 0;
   for (int i = 0; i < n; ++i) {
-    Mat<D> M = Mat<D>::Zero();
-    for (int j = 0; j < n; ++j) {
-      if (j == i) continue;
-      const Vec<D> Xij = X[j] - X[i];
-      if (Xij.norm() >= W.support()) continue;
-      const Vec<D> g = V[j] * W.gradient<D>(Xij);
-      gpd::add_to_shape_matrix<D>(M, omega(i, j), g, Xij);
-    }
+    const Mat<D> M = gpd::shape_matrix<D>(t, cloud.g.data(), i);
     Mat<D> L;
     ASSERT_TRUE(gpd::correction_from_shape<D>(M, L)) << name << " particle " << i;
     // L is the inverse of M
     EXPECT_LT((L * M - Mat<D>::Identity()).cwiseAbs().maxCoeff(), 1e-12) << name << " particle " << i;
     for (const Mat<D> &A : maps) {
-      Mat<D> G = Mat<D>::Zero();
-      const Vec<D> xi = A * X[i] + b;
-      for (int j = 0; j < n; ++j) {
-        if (j == i) continue;
-        const Vec<D> Xij = X[j] - X[i];
-        if (Xij.norm() >= W.support()) continue;
-        const Vec<D> g = V[j] * W.gradient<D>(Xij);
-        const Vec<D> xj = A * X[j] + b;
-        gpd::add_to_deformation_sum<D>(G, omega(i, j), Vec<D>(xj - xi), g);
-      }
-      const Mat<D> F = gpd::deformation_gradient<D>(G, L);
+      const std::vector<double> x = cloud.mapped(A, b);
+      const Mat<D> F = gpd::particle_deformation_gradient<D>(t, cloud.g.data(), x.data(), i, L);
       EXPECT_LT(rel_max_abs<D>(F, A), tol) << name << " particle " << i << "\nF =\n"
                                           << F << "\nA =\n" << A;
       ++checked;

@@ -2,7 +2,7 @@
 // strain / plane stress reductions, elastic constants and wave speed, time step.
 #include "elastic.h"
 #include "material.h"
-#include "timestep.h"
+#include "solid_model.h"
 
 #include <gtest/gtest.h>
 
@@ -24,10 +24,10 @@ Material rock(double E = 50e9, double nu = 0.25, double rho = 2650.0)
   m.density = rho;
   m.youngs = E;
   m.poisson = nu;
-  m.sigma_c = 200e6;
-  m.m_b = 25.0;
-  m.s = 1.0;
-  m.a = 0.5;
+  m.hb.sigma_c = 200e6;
+  m.hb.m_b = 25.0;
+  m.hb.s = 1.0;
+  m.hb.a = 0.5;
   return m;
 }
 
@@ -419,9 +419,24 @@ TEST(Elastic, VoigtRoundTrip)
 
 TEST(Timestep, StableTimeStepFormula)
 {
-  // dt = C h / (c_p + |v|max): 0.5 * 0.01 / (4000 + 1000) = 1e-6
-  EXPECT_NEAR(gpd::stable_time_step(0.5, 0.01, 4000.0, 1000.0), 1e-6, 1e-20);
-  EXPECT_NEAR(gpd::stable_time_step(0.3, 2e-3, 4758.3098, 0.0), 0.3 * 2e-3 / 4758.3098, 1e-22);
+  // eq. 15: dt = C h / (c_p sqrt(1 + c_hg / 4) + |v|max) with the largest c_p of the materials
+  gpd::Material soft, stiff;
+  soft.density = 2000.0;
+  soft.youngs = 10e9;
+  soft.poisson = 0.25;
+  stiff = soft;
+  stiff.youngs = 90e9;
+  const double lam = 90e9 * 0.25 / (1.25 * 0.5), mu = 90e9 / 2.5;
+  const double cp = std::sqrt((lam + 2.0 * mu) / 2000.0);
+  gpd::SolidSettings s;
+  s.h = 2e-3;
+  s.dt_safety = 0.5;
+  for (double chg : {0.0, 1.0, 4.0}) {
+    s.c_hourglass = chg;
+    const gpd::SolidModel model(s, 3, {soft, stiff}, {-1, 0, 1}, gpd::TypePairTable<int>(2, 1));
+    EXPECT_NEAR(model.max_wave_speed(), cp, 1e-12 * cp);
+    EXPECT_NEAR(model.stable_time_step(1000.0), 0.5 * 2e-3 / (cp * std::sqrt(1.0 + 0.25 * chg) + 1000.0), 1e-20);
+  }
 }
 
 // ---- damaged law (eqs. 10a-10c) ----------------------------------------------------

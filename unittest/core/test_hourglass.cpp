@@ -1,7 +1,7 @@
 // Hourglass control and energy/force consistency: the analytic bond forces (elastic and
 // hourglass) must be minus the gradient of the corresponding total energy, which is what
 // makes pe + ke conserved in a Verlet run.
-#include "correction.h"
+#include "corrected_sph.h"
 #include "elastic.h"
 #include "hourglass.h"
 #include "kernel.h"

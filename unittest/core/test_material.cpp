@@ -23,10 +23,10 @@ Material good()
   m.density = 2650.0;
   m.youngs = 50e9;
   m.poisson = 0.25;
-  m.sigma_c = 200e6;
-  m.m_b = 25.0;
-  m.s = 1.0;
-  m.a = 0.5;
+  m.hb.sigma_c = 200e6;
+  m.hb.m_b = 25.0;
+  m.hb.s = 1.0;
+  m.hb.a = 0.5;
   return m;
 }
 
@@ -50,10 +50,10 @@ TEST(Material, ParseEightFields)
   EXPECT_EQ(m.density, 2650.0);
   EXPECT_EQ(m.youngs, 50e9);
   EXPECT_EQ(m.poisson, 0.25);
-  EXPECT_EQ(m.sigma_c, 200e6);
-  EXPECT_EQ(m.m_b, 25.0);
-  EXPECT_EQ(m.s, 1.0);
-  EXPECT_EQ(m.a, 0.5);
+  EXPECT_EQ(m.hb.sigma_c, 200e6);
+  EXPECT_EQ(m.hb.m_b, 25.0);
+  EXPECT_EQ(m.hb.s, 1.0);
+  EXPECT_EQ(m.hb.a, 0.5);
   EXPECT_EQ(m.fracture_energy, 0.0);
   // tensile strength derived: s sigma_c / m_b = 200e6 / 25 = 8 MPa
   EXPECT_DOUBLE_EQ(m.tensile_strength(), 8e6);
@@ -67,7 +67,7 @@ TEST(Material, ParseNineFields)
   ASSERT_EQ(gpd::parse_material_words(words("marble 2700 60e9 0.3 100e6 10 0.5 0.55 7e6"), m), "");
   EXPECT_EQ(m.sigma_t, 7e6);
   EXPECT_DOUBLE_EQ(m.tensile_strength(), 7e6);
-  EXPECT_EQ(m.a, 0.55);
+  EXPECT_EQ(m.hb.a, 0.55);
 }
 
 TEST(Material, ParseTenFields)
@@ -120,12 +120,12 @@ TEST(Material, ValidateAcceptsGoodAndBoundaryValues)
 {
   EXPECT_EQ(gpd::validate_material(good()), "");
   Material m = good();
-  m.s = 0.0;
+  m.hb.s = 0.0;
   EXPECT_EQ(gpd::validate_material(m), "");
-  m.s = 1.0;
-  m.a = 0.65;
+  m.hb.s = 1.0;
+  m.hb.a = 0.65;
   EXPECT_EQ(gpd::validate_material(m), "");
-  m.a = 0.5;
+  m.hb.a = 0.5;
   m.poisson = 0.0;
   EXPECT_EQ(gpd::validate_material(m), "");
   m.poisson = 0.499;
@@ -146,14 +146,14 @@ TEST(Material, ValidateRejectsBadValues)
       {[](Material &m) { m.poisson = -1.0; }, "Poisson"},
       {[](Material &m) { m.youngs = 0.0; }, "Young"},
       {[](Material &m) { m.youngs = -1e9; }, "Young"},
-      {[](Material &m) { m.sigma_c = 0.0; }, "sigma_c"},
-      {[](Material &m) { m.sigma_c = -5.0; }, "sigma_c"},
-      {[](Material &m) { m.m_b = 0.0; }, "m_b"},
-      {[](Material &m) { m.m_b = -2.0; }, "m_b"},
-      {[](Material &m) { m.s = -0.01; }, "s must"},
-      {[](Material &m) { m.s = 1.01; }, "s must"},
-      {[](Material &m) { m.a = 0.49; }, "a must"},
-      {[](Material &m) { m.a = 0.66; }, "a must"},
+      {[](Material &m) { m.hb.sigma_c = 0.0; }, "sigma_c"},
+      {[](Material &m) { m.hb.sigma_c = -5.0; }, "sigma_c"},
+      {[](Material &m) { m.hb.m_b = 0.0; }, "m_b"},
+      {[](Material &m) { m.hb.m_b = -2.0; }, "m_b"},
+      {[](Material &m) { m.hb.s = -0.01; }, "s must"},
+      {[](Material &m) { m.hb.s = 1.01; }, "s must"},
+      {[](Material &m) { m.hb.a = 0.49; }, "a must"},
+      {[](Material &m) { m.hb.a = 0.66; }, "a must"},
       {[](Material &m) { m.density = 0.0; }, "density"},
       {[](Material &m) { m.density = -1.0; }, "density"},
       {[](Material &m) { m.sigma_t = -1.0; }, "sigma_t"},
@@ -190,9 +190,9 @@ TEST(Material, DerivedConstantsMatchHandFormulas)
   }
   // tensile strength
   m = good();
-  m.s = 0.2;
-  m.sigma_c = 150e6;
-  m.m_b = 12.0;
+  m.hb.s = 0.2;
+  m.hb.sigma_c = 150e6;
+  m.hb.m_b = 12.0;
   EXPECT_DOUBLE_EQ(m.tensile_strength(), 0.2 * 150e6 / 12.0);
   m.sigma_t = 3e6;
   EXPECT_DOUBLE_EQ(m.tensile_strength(), 3e6);
@@ -212,7 +212,7 @@ TEST(Material, ShippedRockFileParses)
     Material m;
     EXPECT_EQ(gpd::parse_material_words(w, m), "") << line;
     EXPECT_GT(m.tensile_strength(), 0.0) << line;
-    EXPECT_LT(m.tensile_strength(), m.sigma_c) << line;    // rock: sigma_t << sigma_c
+    EXPECT_LT(m.tensile_strength(), m.hb.sigma_c) << line;    // rock: sigma_t << sigma_c
     ++n;
   }
   EXPECT_GT(n, 0);

@@ -235,7 +235,7 @@ run 3000
     ("mu_k 0.5 mu_s 0.4", r"mu_s \(0\.4\) must be >= mu_k \(0\.5\)"),
     ("mu_k 0.5 bodies 1 2 distance 0", r"contact distance must be > 0"),
     ("mu_k 0.5 bodies 1 2 distance 2.5e-3", r"reaches 0\.003128.* beyond the pair cutoff 2h = 0\.003"),
-    ("mu_k 0.5 automatic fr", r"keyword automatic is internal to fix gpd/damage"),
+    ("mu_k 0.5 automatic fr", r"unknown keyword 'automatic'"),
     ("mu_k 0.5 bodies 1 1", r"bodies 1 1 are bonded to each other; add 'pair_coeff 1 1 none'"),
     ("mu_k 0.5 colour red", r"unknown keyword 'colour'"),
 ])

@@ -83,6 +83,7 @@ def test_brazilian_disc(tmp_path):
     assert r.max() < 0.9, "not under the loading arcs"
 
 
+@pytest.mark.slow
 def test_softening_dissipates_the_fracture_energy(tmp_path):
     """law softening: a notched granite bar (examples/notched_bar, 20 x 40 mm, ligament 10 mm)
     pulled into two pieces dissipates G_f = 30.4 J/m^2 per unit crack area within 10 % at

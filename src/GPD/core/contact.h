@@ -15,6 +15,7 @@
 
 #include "types.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace gpd {
@@ -75,6 +76,42 @@ inline ContactForce<D> ideal_plastic_contact(const FrictionLaw &law, double m_re
     c.mode = ContactMode::Slip;
   }
   return c;
+}
+
+// A pair stays in contact up to this factor beyond its contact distance: the overlap term
+// pushes touching pairs out to the contact distance exactly, and without the band they
+// would flicker in and out of contact and creep (decisions.rst).
+constexpr double kTouch = 1.0 + 1.0e-3;
+
+// Crack faces and flaw pairs (theory §4.1): a broken bond is in contact while it is shorter
+// than in the reference state (within the touch band); r2 and r0sq are the squared current
+// and reference lengths.
+inline bool crack_faces_touch(double r2, double r0sq)
+{
+  return r2 < kTouch * kTouch * r0sq && r2 > 0.0;
+}
+
+// Mass of a contact pair for eqs. 25-27: the reduced mass m_i m_j / (m_i + m_j), or the mass of
+// the free particle when the other moves as prescribed (infinite mass), divided by the larger
+// contact count of the two (the prescribed one's count does not matter), so that a particle
+// pressed into many contacts is not over-corrected (theory §4.1).
+inline double shared_contact_mass(double m_i, double m_j, bool prescribed_i, bool prescribed_j, double contacts_i,
+                                  double contacts_j)
+{
+  const double share = prescribed_i ? contacts_j : prescribed_j ? contacts_i : std::max(contacts_i, contacts_j);
+  const double m_pair = prescribed_i ? m_j : prescribed_j ? m_i : m_i * m_j / (m_i + m_j);
+  return m_pair / std::max(share, 1.0);
+}
+
+// Frictional work of a contact over the step: the tangential force against the sliding that
+// is left after it acts (zero for a pair that sticks exactly).
+template <int D>
+inline double frictional_work(const ContactForce<D> &c, const Vec<D> &w, const Vec<D> &n, double m_red, double dt)
+{
+  const Vec<D> wn = w.dot(n) * n;
+  const Vec<D> ft = c.on_j - c.normal * n;
+  const Vec<D> slide = (w - wn) + dt * ft / m_red;
+  return -ft.dot(slide) * dt;
 }
 
 // Geometry of a contact between two bodies (theory §4, eqs. 28a-28c). The line of centres of

@@ -95,3 +95,20 @@ double HoekBrown::shear_strength(double sn) const
 }
 
 }    // namespace gpd
+
+namespace gpd {
+
+ParameterProblem check_hoek_brown(const HoekBrown &hb, bool any_a)
+{
+  if (!(hb.sigma_c > 0.0)) return {"sigma_c", "must be > 0", hb.sigma_c};
+  if (!(hb.m_b > 0.0)) return {"m_b", "must be > 0", hb.m_b};
+  if (!(hb.s >= 0.0 && hb.s <= 1.0)) return {"s", "must lie in [0, 1]", hb.s};
+  if (any_a) {
+    if (!(hb.a > 0.0 && hb.a < 1.0)) return {"a", "must lie in (0, 1)", hb.a};
+  } else if (!(hb.a >= 0.5 && hb.a <= 0.65)) {
+    return {"a", "must lie in [0.5, 0.65]", hb.a};
+  }
+  return {};
+}
+
+}    // namespace gpd

@@ -8,6 +8,8 @@
 #ifndef GPD_CORE_HOEK_BROWN_H
 #define GPD_CORE_HOEK_BROWN_H
 
+#include <string>
+
 namespace gpd {
 
 struct HoekBrown {
@@ -36,6 +38,19 @@ struct HoekBrown {
   // inverse of envelope_point's normal stress); -tensile_limit() at the tip.
   double minor_principal_at(double sn) const;
 };
+
+// The admissible ranges of the parameters (doc/materials.rst): sigma_c > 0, m_b > 0,
+// s in [0, 1], a in [0.5, 0.65] (any a in (0, 1) with any_a, fix gpd/damage force_a yes).
+// An empty field means all are in range; otherwise the first offending parameter, its range
+// in words and its value.
+struct ParameterProblem {
+  std::string field;    // "sigma_c", "m_b", "s", "a"
+  std::string range;    // e.g. "must be > 0", "must lie in [0, 1]"
+  double value = 0.0;
+  bool ok() const { return field.empty(); }
+};
+
+ParameterProblem check_hoek_brown(const HoekBrown &hb, bool any_a = false);
 
 }    // namespace gpd
 

@@ -27,12 +27,16 @@ class Kernel {
   double value(double r) const;         // W(r, h)
   double derivative(double r) const;    // dW/dr
 
-  // Gradient of W with respect to the vector X (= X_j - X_i): W'(r) X / r; zero at r = 0.
+  // Gradient of W with respect to the vector X (= X_j - X_i): W'(r) X / r; zero at r = 0
+  // (the same rounding as the bond gradients of corrected_sph.h, kernel_gradient_weighted).
   template <int D> Vec<D> gradient(const Vec<D> &X) const
   {
     const double r = X.norm();
     if (r <= 0.0) return Vec<D>::Zero();
-    return (derivative(r) / r) * X;
+    const double dWdr = derivative(r);
+    Vec<D> g;
+    for (int d = 0; d < D; d++) g[d] = dWdr * X[d] / r;
+    return g;
   }
 
  private:

@@ -32,13 +32,11 @@ std::string validate_material(const Material &m)
   if (!(m.youngs > 0.0)) return who + "Young's modulus E must be > 0 (got " + fmt(m.youngs) + ")";
   if (!(m.poisson > -1.0 && m.poisson < 0.5))
     return who + "Poisson's ratio nu must lie in (-1, 0.5) (got " + fmt(m.poisson) + ")";
-  if (!(m.sigma_c > 0.0))
-    return who + "compressive strength sigma_c must be > 0 (got " + fmt(m.sigma_c) + ")";
-  if (!(m.m_b > 0.0)) return who + "Hoek-Brown m_b must be > 0 (got " + fmt(m.m_b) + ")";
-  if (!(m.s >= 0.0 && m.s <= 1.0))
-    return who + "Hoek-Brown s must lie in [0, 1] (got " + fmt(m.s) + ")";
-  if (!(m.a >= 0.5 && m.a <= 0.65))
-    return who + "Hoek-Brown a must lie in [0.5, 0.65] (got " + fmt(m.a) + ")";
+  const ParameterProblem hb = check_hoek_brown(m.hb);
+  if (!hb.ok()) {
+    const std::string what = hb.field == "sigma_c" ? "compressive strength sigma_c" : "Hoek-Brown " + hb.field;
+    return who + what + " " + hb.range + " (got " + fmt(hb.value) + ")";
+  }
   if (m.sigma_t < 0.0) return who + "tensile strength sigma_t must be > 0, or 0 or '-' for s sigma_c / m_b (got " + fmt(m.sigma_t) + ")";
   if (m.fracture_energy < 0.0)
     return who + "fracture energy G_f must be >= 0 (got " + fmt(m.fracture_energy) + ")";
@@ -62,7 +60,7 @@ std::string parse_material_words(const std::vector<std::string> &words, Material
   m = Material();
   m.name = words[0];
   const char *field[] = {"density", "E", "nu", "sigma_c", "m_b", "s", "a"};
-  double *target[] = {&m.density, &m.youngs, &m.poisson, &m.sigma_c, &m.m_b, &m.s, &m.a};
+  double *target[] = {&m.density, &m.youngs, &m.poisson, &m.hb.sigma_c, &m.hb.m_b, &m.hb.s, &m.hb.a};
   for (int k = 0; k < 7; ++k)
     if (!to_number(words[k + 1], *target[k]))
       return "material '" + m.name + "': field " + field[k] + " is not a number: '" + words[k + 1] + "'";

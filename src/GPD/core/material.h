@@ -3,6 +3,8 @@
 #ifndef GPD_CORE_MATERIAL_H
 #define GPD_CORE_MATERIAL_H
 
+#include "hoek_brown.h"
+
 #include <string>
 #include <vector>
 
@@ -13,16 +15,13 @@ struct Material {
   double density = 0.0;            // kg/m^3
   double youngs = 0.0;             // E, Pa
   double poisson = 0.0;            // nu
-  double sigma_c = 0.0;            // uniaxial compressive strength, Pa
-  double m_b = 0.0;                // Hoek-Brown m_b
-  double s = 1.0;                  // Hoek-Brown s
-  double a = 0.5;                  // Hoek-Brown a
+  HoekBrown hb;                    // sigma_c (Pa), m_b, s, a
   double sigma_t = 0.0;            // tensile strength, Pa; <= 0: use s sigma_c / m_b
   double fracture_energy = 0.0;    // G_f, J/m^2; <= 0: not given
 
   double shear_modulus() const { return youngs / (2.0 * (1.0 + poisson)); }
   double lame_lambda() const { return youngs * poisson / ((1.0 + poisson) * (1.0 - 2.0 * poisson)); }
-  double tensile_strength() const { return sigma_t > 0.0 ? sigma_t : s * sigma_c / m_b; }
+  double tensile_strength() const { return sigma_t > 0.0 ? sigma_t : hb.tensile_limit(); }
 };
 
 // Returns an empty string when the material is usable, otherwise a message naming the

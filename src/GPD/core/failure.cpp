@@ -1,51 +1,10 @@
-#include "bond_failure.h"
+#include "failure.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <vector>
 
 namespace gpd {
-
-namespace {
-
-double cross2(double ax, double ay, double bx, double by)
-{
-  return ax * by - ay * bx;
-}
-
-}    // namespace
-
-bool segment_crosses_segment_2d(const double P[2], const double Q[2], const double A[2], const double B[2])
-{
-  const double rx = Q[0] - P[0], ry = Q[1] - P[1];
-  const double sx = B[0] - A[0], sy = B[1] - A[1];
-  const double denom = cross2(rx, ry, sx, sy);
-  const double qpx = A[0] - P[0], qpy = A[1] - P[1];
-  if (denom == 0.0) return false;    // parallel (a bond lying along a flaw does not cross it)
-  const double t = cross2(qpx, qpy, sx, sy) / denom;    // along P->Q
-  const double u = cross2(qpx, qpy, rx, ry) / denom;    // along A->B
-  return t >= 0.0 && t <= 1.0 && u >= 0.0 && u <= 1.0;
-}
-
-bool segment_crosses_rectangle_3d(const double P[3], const double Q[3], const double C[3], const double U[3],
-                                  const double V[3])
-{
-  const Vec3 p(P[0], P[1], P[2]), q(Q[0], Q[1], Q[2]), c(C[0], C[1], C[2]);
-  const Vec3 u(U[0], U[1], U[2]), v(V[0], V[1], V[2]);
-  const Vec3 n = u.cross(v);
-  const double dp = n.dot(p - c), dq = n.dot(q - c);
-  if ((dp > 0.0 && dq > 0.0) || (dp < 0.0 && dq < 0.0) || dp == dq) return false;
-  const double t = dp / (dp - dq);
-  const Vec3 x = p + t * (q - p) - c;
-  // coordinates of x in the (u, v) basis of the plane
-  const double uu = u.dot(u), uv = u.dot(v), vv = v.dot(v);
-  const double xu = x.dot(u), xv = x.dot(v);
-  const double det = uu * vv - uv * uv;
-  const double s = (xu * vv - xv * uv) / det, w = (xv * uu - xu * uv) / det;
-  return s >= 0.0 && s <= 1.0 && w >= 0.0 && w <= 1.0;
-}
-
 
 PlaneFailure plane_failure(const HoekBrown &hb, double sigma_t, double lambda, const PlaneTraction &tr)
 {
@@ -136,49 +95,6 @@ PlaneFailure bond_failure(const HoekBrown &hb, double sigma_t, double lambda, co
     if (pf.ratio > best.ratio) best = pf;
   }
   return best;
-}
-
-double plane_covering_angle(const double *dirs, int ndir, int dim)
-{
-  const double half_pi = 0.5 * M_PI;
-  if (ndir <= 0) return half_pi;
-  if (dim == 2) {
-    std::vector<double> ang;
-    ang.reserve(ndir);
-    for (int k = 0; k < ndir; ++k) {
-      const double x = dirs[3 * k], y = dirs[3 * k + 1];
-      if (x == 0.0 && y == 0.0) continue;
-      double t = std::atan2(y, x);
-      if (t < 0.0) t += M_PI;
-      if (t >= M_PI) t -= M_PI;
-      ang.push_back(t);
-    }
-    if (ang.empty()) return half_pi;
-    std::sort(ang.begin(), ang.end());
-    double gap = ang.front() + M_PI - ang.back();
-    for (size_t k = 1; k < ang.size(); ++k) gap = std::max(gap, ang[k] - ang[k - 1]);
-    return 0.5 * gap;
-  }
-  std::vector<Vec3> unit;
-  unit.reserve(ndir);
-  for (int k = 0; k < ndir; ++k) {
-    const Vec3 d(dirs[3 * k], dirs[3 * k + 1], dirs[3 * k + 2]);
-    const double r = d.norm();
-    if (r > 0.0) unit.push_back(d / r);
-  }
-  if (unit.empty()) return half_pi;
-  constexpr int ntest = 2000;
-  const double golden = M_PI * (3.0 - std::sqrt(5.0));
-  double worst = 0.0;    // largest over test normals of the smallest angle to a direction
-  for (int t = 0; t < ntest; ++t) {
-    const double z = (t + 0.5) / ntest;    // upper half sphere
-    const double rho = std::sqrt(1.0 - z * z);
-    const Vec3 m(rho * std::cos(golden * t), rho * std::sin(golden * t), z);
-    double best = 0.0;
-    for (const Vec3 &u : unit) best = std::max(best, std::fabs(m.dot(u)));
-    worst = std::max(worst, std::acos(std::min(1.0, best)));
-  }
-  return worst;
 }
 
 double failure_gauge(const HoekBrown &hb, double sigma_t, const Mat3 &sigma, int dim)

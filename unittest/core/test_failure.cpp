@@ -1,6 +1,10 @@
-// Bond onset of fix gpd/damage (core/bond_failure.h): plane traction, onset decision
-// with the Weibull factor, the deterministic pair random numbers, and the flaw geometry.
-#include "bond_failure.h"
+// Bond failure of fix gpd/damage (core/failure.h, covering_cone.h, heterogeneity.h, flaw.h):
+// plane traction, onset decision with the Weibull factor, the deterministic pair random
+// numbers, and the flaw geometry.
+#include "covering_cone.h"
+#include "failure.h"
+#include "flaw.h"
+#include "heterogeneity.h"
 
 #include <gtest/gtest.h>
 
@@ -9,6 +13,32 @@
 #include <random>
 #include <set>
 #include <vector>
+
+using gpd::Onset;
+using gpd::PlaneTraction;
+
+namespace {
+
+// Onset of a plane from the code under test: the failure ratio of eq. 22a reaches 1.
+Onset onset(const gpd::HoekBrown &hb, double sigma_t, double lambda, const PlaneTraction &tr)
+{
+  const gpd::PlaneFailure pf = gpd::plane_failure(hb, sigma_t, lambda, tr);
+  return pf.ratio >= 1.0 ? pf.mode : Onset::None;
+}
+
+// Onset written from its definition (theory §3.3): tension when sigma_n / lambda >= sigma_t;
+// beyond the tip of the envelope only the cut-off; shear when tau / lambda reaches the
+// envelope at the plane's normal stress.
+Onset reference_onset(const gpd::HoekBrown &hb, double sigma_t, double lambda, const PlaneTraction &tr)
+{
+  const double sn = tr.sigma_n / lambda, tau = tr.tau / lambda;
+  if (sn >= sigma_t) return Onset::Tension;
+  if (sn >= hb.tensile_limit()) return Onset::None;
+  if (tau > 0.0 && tau >= hb.shear_strength(-sn)) return Onset::Shear;
+  return Onset::None;
+}
+
+}    // namespace
 
 namespace {
 
@@ -113,23 +143,23 @@ TEST(BondFailure, OnsetTensionShearNone)
 {
   const gpd::HoekBrown hb = make_hb(100e6, 10.0, 1.0, 0.5);    // tensile limit 10 MPa
   const double st = 5e6;
-  EXPECT_EQ(gpd::bond_onset(hb, st, 1.0, {5e6, 0.0}), Onset::Tension);    // >= sigma_t
-  EXPECT_EQ(gpd::bond_onset(hb, st, 1.0, {6e6, 1e5}), Onset::Tension);
-  EXPECT_EQ(gpd::bond_onset(hb, st, 1.0, {4.99e6, 0.0}), Onset::None);
-  EXPECT_EQ(gpd::bond_onset(hb, st, 1.0, {0.0, 0.0}), Onset::None);
-  EXPECT_EQ(gpd::bond_onset(hb, st, 1.0, {-300e6, 0.0}), Onset::None);    // hydrostatic-like
+  EXPECT_EQ(onset(hb, st, 1.0, {5e6, 0.0}), Onset::Tension);    // >= sigma_t
+  EXPECT_EQ(onset(hb, st, 1.0, {6e6, 1e5}), Onset::Tension);
+  EXPECT_EQ(onset(hb, st, 1.0, {4.99e6, 0.0}), Onset::None);
+  EXPECT_EQ(onset(hb, st, 1.0, {0.0, 0.0}), Onset::None);
+  EXPECT_EQ(onset(hb, st, 1.0, {-300e6, 0.0}), Onset::None);    // hydrostatic-like
   // shear: tau at the envelope of the (compressive) normal stress of the plane
   for (double sn : {-50e6, -20e6, -1e6, 0.0, 2e6, 4.9e6}) {
     const double t0 = hb.shear_strength(-sn);
     ASSERT_GT(t0, 0.0);
-    EXPECT_EQ(gpd::bond_onset(hb, st, 1.0, {sn, t0 * (1.0 + 1e-9)}), Onset::Shear) << "sn = " << sn;
-    EXPECT_EQ(gpd::bond_onset(hb, st, 1.0, {sn, t0}), Onset::Shear) << "sn = " << sn;    // >=
-    EXPECT_EQ(gpd::bond_onset(hb, st, 1.0, {sn, t0 * (1.0 - 1e-9)}), Onset::None) << "sn = " << sn;
+    EXPECT_EQ(onset(hb, st, 1.0, {sn, t0 * (1.0 + 1e-9)}), Onset::Shear) << "sn = " << sn;
+    EXPECT_EQ(onset(hb, st, 1.0, {sn, t0}), Onset::Shear) << "sn = " << sn;    // >=
+    EXPECT_EQ(onset(hb, st, 1.0, {sn, t0 * (1.0 - 1e-9)}), Onset::None) << "sn = " << sn;
   }
   // more compression, more strength: the same tau fails at low but not at high confinement
   const double tau = hb.shear_strength(10e6);
-  EXPECT_EQ(gpd::bond_onset(hb, st, 1.0, {-5e6, tau}), Onset::Shear);
-  EXPECT_EQ(gpd::bond_onset(hb, st, 1.0, {-20e6, tau}), Onset::None);
+  EXPECT_EQ(onset(hb, st, 1.0, {-5e6, tau}), Onset::Shear);
+  EXPECT_EQ(onset(hb, st, 1.0, {-20e6, tau}), Onset::None);
 }
 
 // lambda scales both strengths: onset(hb, sigma_t, lambda, tr) is the onset of the material
@@ -139,15 +169,15 @@ TEST(BondFailure, OnsetLambdaScaling)
 {
   const gpd::HoekBrown hb = make_hb(100e6, 10.0, 1.0, 0.5);
   const double st = 5e6;
-  EXPECT_EQ(gpd::bond_onset(hb, st, 2.0, {9e6, 0.0}), Onset::None);
-  EXPECT_EQ(gpd::bond_onset(hb, st, 2.0, {10e6, 0.0}), Onset::Tension);
-  EXPECT_EQ(gpd::bond_onset(hb, st, 0.5, {2.4e6, 0.0}), Onset::None);
-  EXPECT_EQ(gpd::bond_onset(hb, st, 0.5, {2.6e6, 0.0}), Onset::Tension);
+  EXPECT_EQ(onset(hb, st, 2.0, {9e6, 0.0}), Onset::None);
+  EXPECT_EQ(onset(hb, st, 2.0, {10e6, 0.0}), Onset::Tension);
+  EXPECT_EQ(onset(hb, st, 0.5, {2.4e6, 0.0}), Onset::None);
+  EXPECT_EQ(onset(hb, st, 0.5, {2.6e6, 0.0}), Onset::Tension);
   const double t20 = hb.shear_strength(20e6);
-  EXPECT_EQ(gpd::bond_onset(hb, st, 2.0, {-40e6, 2.0 * t20 * (1.0 + 1e-9)}), Onset::Shear);
-  EXPECT_EQ(gpd::bond_onset(hb, st, 2.0, {-40e6, 2.0 * t20 * (1.0 - 1e-9)}), Onset::None);
-  EXPECT_EQ(gpd::bond_onset(hb, st, 0.5, {-10e6, 0.5 * t20 * (1.0 + 1e-9)}), Onset::Shear);
-  EXPECT_EQ(gpd::bond_onset(hb, st, 0.5, {-10e6, 0.5 * t20 * (1.0 - 1e-9)}), Onset::None);
+  EXPECT_EQ(onset(hb, st, 2.0, {-40e6, 2.0 * t20 * (1.0 + 1e-9)}), Onset::Shear);
+  EXPECT_EQ(onset(hb, st, 2.0, {-40e6, 2.0 * t20 * (1.0 - 1e-9)}), Onset::None);
+  EXPECT_EQ(onset(hb, st, 0.5, {-10e6, 0.5 * t20 * (1.0 + 1e-9)}), Onset::Shear);
+  EXPECT_EQ(onset(hb, st, 0.5, {-10e6, 0.5 * t20 * (1.0 - 1e-9)}), Onset::None);
 
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
@@ -156,8 +186,8 @@ TEST(BondFailure, OnsetLambdaScaling)
     const double lambda = std::exp(2.0 * (u01(rng) - 0.5));    // 0.37 .. 2.7
     const double sn = -80e6 + 95e6 * u01(rng), tau = 60e6 * u01(rng);
     const gpd::HoekBrown scaled = make_hb(lambda * hb.sigma_c, hb.m_b, hb.s, hb.a);
-    const Onset a = gpd::bond_onset(hb, st, lambda, {sn, tau});
-    const Onset b = gpd::bond_onset(scaled, lambda * st, 1.0, {sn, tau});
+    const Onset a = onset(hb, st, lambda, {sn, tau});
+    const Onset b = onset(scaled, lambda * st, 1.0, {sn, tau});
     // ties at the boundary are measure zero; compare decisions away from it
     const double margin_t = std::fabs(sn / lambda - st) / st;
     const double ts = scaled.shear_strength(-sn);
@@ -220,7 +250,7 @@ TEST(BondFailure, WeibullFactorHasUnitMean)
     const int n = 100000;
     double sum = 0.0, sq = 0.0;
     for (int k = 0; k < n; ++k) {
-      const double lam = gpd::weibull_factor(m, gpd::pair_uniform(777, k + 1, k + 2 + k % 7));
+      const double lam = gpd::WeibullScale(m)(gpd::pair_uniform(777, k + 1, k + 2 + k % 7));
       ASSERT_GT(lam, 0.0);
       ASSERT_TRUE(std::isfinite(lam));
       sum += lam;
@@ -236,8 +266,8 @@ TEST(BondFailure, WeibullFactorHasUnitMean)
     std::printf("[ WB ] m = %g: mean %.4f, cv %.4f (expected %.4f)\n", m, mean, cv_mc, cv);
   }
   // the factor at u = exp(-1) is 1 / Gamma(1 + 1/m); it decreases with u
-  EXPECT_NEAR(gpd::weibull_factor(6.0, std::exp(-1.0)), 1.0 / std::tgamma(1.0 + 1.0 / 6.0), 1e-14);
-  EXPECT_GT(gpd::weibull_factor(6.0, 0.1), gpd::weibull_factor(6.0, 0.9));
+  EXPECT_NEAR(gpd::WeibullScale(6.0)(std::exp(-1.0)), 1.0 / std::tgamma(1.0 + 1.0 / 6.0), 1e-14);
+  EXPECT_GT(gpd::WeibullScale(6.0)(0.1), gpd::WeibullScale(6.0)(0.9));
 }
 
 // ---- flaw geometry ------------------------------------------------------------------
@@ -345,7 +375,7 @@ TEST(BondFailure, PlaneFailureRatioAgreesWithOnset)
     n.normalize();
     const PlaneTraction tr = gpd::plane_traction(sig, n);
     for (double lambda : {1.0, 0.7, 1.3}) {
-      const Onset on = gpd::bond_onset(hb, 5e6, lambda, tr);
+      const Onset on = reference_onset(hb, 5e6, lambda, tr);
       const gpd::PlaneFailure pf = gpd::plane_failure(hb, 5e6, lambda, tr);
       EXPECT_EQ(on != Onset::None, pf.ratio >= 1.0);
       if (on != Onset::None) EXPECT_EQ(on, pf.mode);

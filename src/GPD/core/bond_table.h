@@ -1,0 +1,62 @@
+// The virtual bonds of the local particles as a non-owning view (doc/theory.rst §2.1,
+// doc/architecture.rst). The bond store of the LAMMPS side owns the arrays; the physics in
+// core/ reads them through this view, so the same functions run in the package and in the
+// unit tests. Slot s = i * slots + k holds bond k of particle i.
+#ifndef GPD_CORE_BOND_TABLE_H
+#define GPD_CORE_BOND_TABLE_H
+
+#include "types.h"
+
+#include <cmath>
+#include <cstddef>
+
+namespace gpd {
+
+// Bits of a bond (one int per bond). A bond is intact until it breaks; a broken bond keeps
+// how it broke, and a bond cut by a pre-existing flaw is created broken with kFlaw.
+namespace bond_bits {
+constexpr int kIntact = 1;
+constexpr int kBrokenTension = 2;
+constexpr int kBrokenShear = 4;
+constexpr int kFlaw = 8;
+constexpr int kCohesive = 16;    // broken, still carrying a cohesive traction (law softening)
+}    // namespace bond_bits
+
+enum class BreakReason { Tension, Shear, Flaw };
+
+inline int break_bits(BreakReason why)
+{
+  return why == BreakReason::Tension ? bond_bits::kBrokenTension
+      : why == BreakReason::Shear    ? bond_bits::kBrokenShear
+                                     : bond_bits::kFlaw;
+}
+
+// Length of a reference bond vector (3 components, z = 0 in 2D).
+inline double reference_length(const double *X)
+{
+  return std::sqrt(X[0] * X[0] + X[1] * X[1] + X[2] * X[2]);
+}
+
+struct BondTable {
+  int slots = 0;                   // bond slots per particle (the same for all)
+  const int *count = nullptr;      // number of bonds of particle i
+  const int *partner = nullptr;    // per slot: index of the partner image (local or ghost), -1 if unknown
+  const double *ref = nullptr;     // per slot: X_ij, 3 values (z = 0 in 2D), exact negatives on the two sides
+  const int *bits = nullptr;       // per slot: bond_bits
+
+  std::size_t slot(int i, int k) const { return (std::size_t) i * slots + k; }
+  int bonds(int i) const { return count[i]; }
+  int partner_of(int i, int k) const { return partner[slot(i, k)]; }
+  int bits_of(int i, int k) const { return bits[slot(i, k)]; }
+  bool intact(int i, int k) const { return bits[slot(i, k)] & bond_bits::kIntact; }
+  bool flaw(int i, int k) const { return bits[slot(i, k)] & bond_bits::kFlaw; }
+  const double *X(int i, int k) const { return ref + 3 * slot(i, k); }
+  template <int D> Vec<D> X_vec(int i, int k) const { return Eigen::Map<const Vec<D>>(X(i, k)); }
+  double ref_length(int i, int k) const { return reference_length(X(i, k)); }
+  // an intact bond whose partner is known: it enters the sums of the solid
+  bool active(int i, int k) const { return intact(i, k) && partner_of(i, k) >= 0; }
+};
+
+}    // namespace gpd
+
+#endif

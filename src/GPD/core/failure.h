@@ -1,0 +1,63 @@
+// Failure criterion of a bond (doc/theory.rst §3.3, eqs. 21-22e). A bond stands for the crack
+// plane that would separate its two particles, with normal n = x_ij / |x_ij|:
+//   t = sigma_b n,  sigma_n = n.t (tension positive),  tau = |t - sigma_n n|       (eq. 21)
+// with sigma_b = (sigma_i + sigma_j) / 2. Tension onset when sigma_n >= sigma_t, otherwise
+// shear onset when sigma_n < s sigma_c / m_b and tau >= tau_HB(-sigma_n) (eq. 22). The
+// strengths of a bond are scaled by its heterogeneity factor lambda (heterogeneity.h).
+#ifndef GPD_CORE_FAILURE_H
+#define GPD_CORE_FAILURE_H
+
+#include "hoek_brown.h"
+#include "types.h"
+
+
+namespace gpd {
+
+enum class Onset { None, Tension, Shear };
+
+struct PlaneTraction {
+  double sigma_n;    // tension positive
+  double tau;        // >= 0
+};
+
+inline PlaneTraction plane_traction(const Mat3 &sigma, const Vec3 &n)
+{
+  const Vec3 t = sigma * n;
+  const double sn = n.dot(t);
+  const Vec3 shear = t - sn * n;
+  return {sn, shear.norm()};
+}
+
+// Failure ratio of a plane (eq. 22a): xi >= 1 exactly when bond_onset reports onset, with the
+// mode it reports. xi_t = sigma_n / sigma_t; xi_s = tau / tau_HB(sigma_n) below the tip of
+// the envelope (0 beyond it). The ratio drives the softening law (eq. 24b).
+struct PlaneFailure {
+  double ratio = 0.0;
+  Onset mode = Onset::None;    // the mode that governs (Tension or Shear), None if ratio is 0
+};
+
+PlaneFailure plane_failure(const HoekBrown &hb, double sigma_t, double lambda, const PlaneTraction &tr);
+
+// Failure ratio of a bond that stands for the planes whose normals lie within the angle
+// `cone` of its direction n (eq. 22b). The candidates are the bond plane itself and the
+// critical planes of the stress: the major principal direction (tension) and the two
+// Hoek-Brown critical planes, whose normals make atan(sqrt(k)) with the major compressive
+// axis, k = d sigma1'/d sigma3' (eq. 22c). A candidate outside the cone is replaced by the
+// cone direction nearest to it. cone = 0 gives the strict bond-plane criterion; in 2D
+// (dim = 2) only in-plane normals are candidates. With a cone at least as wide as the largest
+// angular gap between bond directions, the first bond of a uniform stress fails when the
+// principal criterion is met.
+PlaneFailure bond_failure(const HoekBrown &hb, double sigma_t, double lambda, const Mat3 &sigma, const Vec3 &n,
+                          double cone, int dim);
+
+// Gauge of the elastic domain (eq. 22e): the smallest t > 0 with sigma / t inside the
+// principal criterion (Hoek-Brown and the tension cut-off; in-plane principal stresses in
+// 2D). The domain is convex and contains 0 (s > 0), so the gauge is convex and positively
+// homogeneous: a bond between particles with gauges g_i, g_j can only reach onset with the
+// Weibull factor lambda when (g_i + g_j) / 2 >= lambda. Used to skip bonds that cannot fail.
+// Infinite when s = 0 (the origin is on the envelope: nothing can be skipped).
+double failure_gauge(const HoekBrown &hb, double sigma_t, const Mat3 &sigma, int dim);
+
+}    // namespace gpd
+
+#endif

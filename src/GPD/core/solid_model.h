@@ -1,0 +1,110 @@
+// The elastic solid of pair_style gpd/bond as one object (doc/theory.rst §2): kernel, the
+// materials of the atom types and their elastic law, hourglass control, artificial viscosity,
+// the 2D slab thickness and the stable time step. The pair owns it; fix gpd/damage and
+// compute gpd/atom use the same object, so a quantity is computed in one place.
+#ifndef GPD_CORE_SOLID_MODEL_H
+#define GPD_CORE_SOLID_MODEL_H
+
+#include "elastic.h"
+#include "hourglass.h"
+#include "kernel.h"
+#include "material.h"
+#include "type_pair_table.h"
+#include "types.h"
+#include "viscosity.h"
+
+#include <cmath>
+#include <vector>
+
+namespace gpd {
+
+struct SolidSettings {
+  double h = 0.0;                              // smoothing length; bonds reach 2h
+  KernelType kernel = KernelType::CubicSpline;
+  PlaneMode plane = PlaneMode::Strain;         // 2D only
+  double thickness = 1.0;                      // 2D slab thickness
+  double c_hourglass = 1.0;                    // eq. 14
+  double alpha_viscosity = 0.0;                // eq. 16
+  double dt_safety = 0.3;                      // C of eq. 15
+};
+
+class SolidModel {
+ public:
+  // materials: the materials in use; type_material[t] indexes them for atom type t
+  // (1..ntypes), -1 for a type without material; bonded(a, b): type pairs that get bonds.
+  SolidModel(const SolidSettings &s, int dim, const std::vector<Material> &materials,
+             const std::vector<int> &type_material, const TypePairTable<int> &bonded);
+
+  const SolidSettings &settings() const { return s_; }
+  int dim() const { return dim_; }
+  const Kernel &kernel() const { return kernel_; }
+  double bond_cutoff() const { return 2.0 * s_.h; }
+  double thickness_factor() const { return dim_ == 2 ? s_.thickness : 1.0; }
+
+  bool has_material(int type) const { return type_material_[type] >= 0; }
+  const Material *material_of_type(int type) const
+  {
+    const int k = type_material_[type];
+    return k >= 0 ? &materials_[k] : nullptr;
+  }
+  bool bonded(int ta, int tb) const { return has_material(ta) && has_material(tb) && bonded_(ta, tb); }
+
+  // Kernel measure of a particle of mass m: its volume m / rho in 3D, its area m / (rho t) in
+  // 2D, where the mass is that of a slab of thickness t; zero for a type without material.
+  double measure(double mass, int type) const
+  {
+    const Material *m = material_of_type(type);
+    return m ? mass / (m->density * thickness_factor()) : 0.0;
+  }
+  // Volume V_i = t A_i (2D) or V_i (3D): weights the energy, the forces and the stress.
+  double volume(double mass, int type) const { return thickness_factor() * measure(mass, type); }
+
+  // Hourglass stiffness of a bond (eq. 14) from the kernel measures of its ends.
+  double hourglass_stiffness(int ti, int tj, double measure_i, double measure_j, double r0) const
+  {
+    const Material *mi = material_of_type(ti), *mj = material_of_type(tj);
+    if (!mi || !mj) return 0.0;
+    return thickness_factor() *
+        gpd::hourglass_stiffness(s_.c_hourglass, mi->youngs, mj->youngs, measure_i, measure_j, kernel_.value(r0), r0);
+  }
+
+  // First Piola-Kirchhoff stress and energy density of the damaged law (eqs. 9, 10a).
+  template <int D> void piola(const Mat<D> &F, int type, double g, Mat<D> &P, double &energy_density) const
+  {
+    svk_piola<D>(F, elastic_[type_material_[type]], P, energy_density, g);
+  }
+  // Full 3x3 Cauchy stress (eq. 10).
+  template <int D> Mat3 cauchy(const Mat<D> &F, int type, double g) const
+  {
+    return svk_cauchy<D>(F, elastic_[type_material_[type]], g);
+  }
+
+  // Artificial viscosity on a bond (eq. 16) with the mean density and P-wave speed of its ends.
+  bool viscous() const { return s_.alpha_viscosity > 0.0; }
+  template <int D>
+  Vec<D> viscous_force(int ti, int tj, double Vi, double g_norm, const Vec<D> &xij, const Vec<D> &vij) const
+  {
+    const int a = type_material_[ti], b = type_material_[tj];
+    const double rho = 0.5 * (materials_[a].density + materials_[b].density);
+    const double c = 0.5 * (wave_speed_[a] + wave_speed_[b]);
+    return viscous_bond_force<D>(s_.alpha_viscosity, rho, c, s_.h, 1.0, Vi, g_norm, xij, vij);
+  }
+
+  double max_wave_speed() const;
+  // eq. 15: C h / (c_p sqrt(1 + c_hg / 4) + |v|max)
+  double stable_time_step(double vmax) const;
+
+ private:
+  SolidSettings s_;
+  int dim_;
+  Kernel kernel_;
+  std::vector<Material> materials_;
+  std::vector<int> type_material_;
+  TypePairTable<int> bonded_;
+  std::vector<ElasticConstants> elastic_;    // per material
+  std::vector<double> wave_speed_;           // per material: c_p of the in-plane law
+};
+
+}    // namespace gpd
+
+#endif

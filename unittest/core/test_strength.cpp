@@ -1,0 +1,140 @@
+// Strength of a type and of a bond (core/strength.h), heterogeneity factors
+// (core/heterogeneity.h) and the flaw helpers of bond creation (core/flaw.h).
+#include "flaw.h"
+#include "heterogeneity.h"
+#include "strength.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace {
+
+gpd::Material granite()
+{
+  gpd::Material m;
+  m.name = "granite";
+  m.density = 2650.0;
+  m.youngs = 69e9;
+  m.poisson = 0.26;
+  m.hb = {200e6, 32.0, 1.0, 0.5};
+  m.sigma_t = 6.9e6;
+  m.fracture_energy = 30.4;
+  return m;
+}
+
+}    // namespace
+
+TEST(Strength, MaterialOverridesAndTheCapAtTheTip)
+{
+  gpd::Strength st;
+  // granite's sigma_t 6.9 MPa is above the tip s sigma_c / m_b = 6.25 MPa: capped
+  ASSERT_TRUE(gpd::make_strength(granite(), gpd::StrengthOverrides(), gpd::StrengthOptions(), st).ok());
+  EXPECT_EQ(st.hb.sigma_c, 200e6);
+  EXPECT_TRUE(st.capped);
+  EXPECT_EQ(st.sigma_t_given, 6.9e6);
+  EXPECT_DOUBLE_EQ(st.sigma_t, 6.25e6);
+  EXPECT_EQ(st.fracture_energy, 30.4);
+  EXPECT_EQ(st.youngs, 69e9);
+  // overrides win; a lower sigma_t is kept
+  gpd::StrengthOverrides ov;
+  ov.sigma_c = 100e6;
+  ov.sigma_t = 2e6;
+  ASSERT_TRUE(gpd::make_strength(granite(), ov, gpd::StrengthOptions(), st).ok());
+  EXPECT_EQ(st.hb.sigma_c, 100e6);
+  EXPECT_EQ(st.hb.m_b, 32.0);
+  EXPECT_EQ(st.sigma_t, 2e6);
+  EXPECT_FALSE(st.capped);
+  // no sigma_t anywhere: the Hoek-Brown estimate
+  gpd::Material m = granite();
+  m.sigma_t = 0.0;
+  ASSERT_TRUE(gpd::make_strength(m, gpd::StrengthOverrides(), gpd::StrengthOptions(), st).ok());
+  EXPECT_DOUBLE_EQ(st.sigma_t, 6.25e6);
+  // G_f option overrides the material's
+  gpd::StrengthOptions opt;
+  opt.fracture_energy = 12.0;
+  ASSERT_TRUE(gpd::make_strength(granite(), gpd::StrengthOverrides(), opt, st).ok());
+  EXPECT_EQ(st.fracture_energy, 12.0);
+}
+
+TEST(Strength, ProblemsSayWhatIsWrong)
+{
+  gpd::Strength st;
+  gpd::StrengthOverrides ov;
+  ov.m_b = 0.0;
+  gpd::StrengthProblem p = gpd::make_strength(granite(), ov, gpd::StrengthOptions(), st);
+  EXPECT_EQ(p.subject, "m_b");
+  EXPECT_NE(p.predicate.find("must be > 0 (got 0)"), std::string::npos) << p.predicate;
+  ov = gpd::StrengthOverrides();
+  ov.a = 0.7;
+  p = gpd::make_strength(granite(), ov, gpd::StrengthOptions(), st);
+  EXPECT_EQ(p.subject, "a");
+  EXPECT_NE(p.predicate.find("force_a yes"), std::string::npos) << p.predicate;
+  gpd::StrengthOptions any;
+  any.any_a = true;
+  EXPECT_TRUE(gpd::make_strength(granite(), ov, any, st).ok());
+  ov.a = 1.2;
+  EXPECT_EQ(gpd::make_strength(granite(), ov, any, st).subject, "a");
+  ov = gpd::StrengthOverrides();
+  ov.s = 0.0;
+  gpd::Material m = granite();
+  m.sigma_t = 0.0;
+  EXPECT_EQ(gpd::make_strength(m, ov, gpd::StrengthOptions(), st).subject, "tensile strength");
+  m = granite();
+  m.fracture_energy = 0.0;
+  gpd::StrengthOptions soft;
+  soft.need_fracture_energy = true;
+  p = gpd::make_strength(m, gpd::StrengthOverrides(), soft, st);
+  EXPECT_NE(p.subject.find("G_f"), std::string::npos);
+  EXPECT_NE(p.predicate.find("granite"), std::string::npos);
+}
+
+TEST(Strength, BondBetweenTwoMaterialsTakesTheWeakerOne)
+{
+  gpd::Strength a, b, c;
+  a.hb.sigma_c = 100e6;
+  b.hb.sigma_c = 50e6;
+  c.hb.sigma_c = 100e6;
+  EXPECT_EQ(&gpd::bond_strength(a, 1, b, 2), &b);
+  EXPECT_EQ(&gpd::bond_strength(b, 2, a, 1), &b);
+  // equal sigma_c: the lower type index, from either end
+  EXPECT_EQ(&gpd::bond_strength(a, 1, c, 3), &a);
+  EXPECT_EQ(&gpd::bond_strength(c, 3, a, 1), &a);
+}
+
+TEST(Heterogeneity, SameFactorFromBothEndsAndUnitWithoutIt)
+{
+  const gpd::StrengthHeterogeneity none;
+  EXPECT_TRUE(none.uniform());
+  EXPECT_EQ(none.factor(3, 9), 1.0);
+  const gpd::StrengthHeterogeneity wb(6.0, 42);
+  EXPECT_FALSE(wb.uniform());
+  for (long a = 1; a < 50; ++a) {
+    EXPECT_EQ(wb.factor(a, 2 * a + 7), wb.factor(2 * a + 7, a));
+    EXPECT_EQ(wb.factor(a, a + 1), gpd::WeibullScale(6.0)(gpd::pair_uniform(42, a, a + 1)));
+  }
+}
+
+TEST(Flaw, BothEndsOfABondTestTheSameSegment)
+{
+  const double xi[3] = {0.1, 0.2, 0.0}, xj[3] = {0.13, 0.17, 0.0};
+  double X[3] = {xj[0] - xi[0], xj[1] - xi[1], 0.0};
+  double mX[3] = {-X[0], -X[1], -0.0};
+  double P1[3], Q1[3], P2[3], Q2[3];
+  gpd::bond_reference_segment(true, xi, xj, X, P1, Q1);     // seen from i (lower ID)
+  gpd::bond_reference_segment(false, xj, xi, mX, P2, Q2);   // seen from j
+  for (int d = 0; d < 3; ++d) {
+    EXPECT_EQ(P1[d], P2[d]);
+    EXPECT_EQ(Q1[d], Q2[d]);
+    EXPECT_EQ(P1[d], xi[d]);
+  }
+  const std::vector<gpd::Flaw> flaws = {gpd::flaw_segment(0.0, 0.0, 0.05, 0.0),
+                                        gpd::flaw_segment(0.115, 0.1, 0.115, 0.3)};
+  EXPECT_EQ(gpd::first_crossed_flaw(flaws, P1, Q1), 1);
+  EXPECT_EQ(gpd::first_crossed_flaw({flaws[0]}, P1, Q1), -1);
+  EXPECT_NE(gpd::validate_flaw(gpd::flaw_segment(1, 1, 1, 1)).find("zero length"), std::string::npos);
+  const double c[3] = {0, 0, 0}, u[3] = {1, 0, 0}, v[3] = {2, 0, 0};
+  EXPECT_NE(gpd::validate_flaw(gpd::flaw_parallelogram(c, u, v)).find("zero area"), std::string::npos);
+  const double w[3] = {0, 1, 0};
+  EXPECT_EQ(gpd::validate_flaw(gpd::flaw_parallelogram(c, u, w)), "");
+}
