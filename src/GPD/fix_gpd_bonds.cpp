@@ -395,6 +395,13 @@ int FixGPDBonds::add_atom_flag(const std::string &name, bool on_change)
   return mask;
 }
 
+int FixGPDBonds::find_column(const std::string &name) const
+{
+  for (size_t k = 0; k < columns.size(); k++)
+    if (columns[k].name == name) return (int) k;
+  return -1;
+}
+
 double *FixGPDBonds::bond_column(int id) const
 {
   return columns[id].data ? columns[id].data[0] : nullptr;

@@ -65,6 +65,7 @@ class FixGPDBonds : public Fix {
   // a per-atom flag bit; on_change flags are set whenever a bond of the atom changes, when
   // the atom's bonds are created and when it is read from a restart file
   int add_atom_flag(const std::string &name, bool on_change);
+  int find_column(const std::string &name) const;    // -1 if no client registered it
   double *bond_column(int id) const;    // value c of slot s at [s * width + c]
   double *atom_column(int id) const;    // value c of atom i at [i * width + c]
 

@@ -10,6 +10,8 @@
 #include "pair_gpd_bond.h"
 
 #include "cohesive.h"
+#include "contact.h"
+#include "corrected_sph.h"
 #include "covering_cone.h"
 #include "damage_index.h"
 #include "failure.h"
@@ -34,7 +36,7 @@ using namespace FixConst;
 
 FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), softening(false), cone_auto(true), cone(0.0), smooth(false), contact(true),
-    flaws_applied(false), pair(nullptr), bonds(nullptr), col_cohesive(-1), damage_stale(0), nmax(0),
+    flaws_applied(false), pair(nullptr), bonds(nullptr), col_cohesive(-1), col_face(-1), damage_stale(0), nmax(0),
     sigma(nullptr), damage(nullptr), ndamage(0)
 {
   // strength overrides per type: 'type T' selects the types that the strength keywords after
@@ -230,6 +232,7 @@ void FixGPDDamage::init()
     error->all(FLERR, "fix gpd/damage: only one fix gpd/damage may be defined; give all its keywords in one "
                       "command (use 'type T' for per-type strengths)");
   if (softening) col_cohesive = bonds->add_bond_column("cohesive", 2);
+  col_face = bonds->add_bond_column("face_normal", 3);
   damage_stale = bonds->add_atom_flag("damage_stale", true);
 
   // Hoek-Brown parameters per type: the pair's material, overridden by the fix keywords
@@ -321,8 +324,20 @@ void FixGPDDamage::apply_flaws()
 {
   flaws_applied = true;
   if (flaws.empty()) return;
+  // a particle closer than this to a flaw lies on it, and goes to the side of its normal
+  const double on_flaw = ON_FLAW * pair->model().settings().h;
+  for (size_t f = 0; f < flaws.size(); f++)
+    if (gpd::flaw_position_uncertainty(flaws[f]) > 0.1 * on_flaw)
+      error->all(FLERR,
+                 "fix gpd/damage: flaw {} has end points so far from the origin ({:.3g}) that its position "
+                 "is only known to {:.3g}, too coarse to tell on which side of it a particle lies; give "
+                 "end points within about {:.3g} of the origin (a flaw only needs to reach past the "
+                 "specimen's edges)",
+                 f + 1, gpd::flaw_position_uncertainty(flaws[f]) / (8.0 * 2.220446049250313e-16),
+                 gpd::flaw_position_uncertainty(flaws[f]), 0.1 * on_flaw / (8.0 * 2.220446049250313e-16));
   bonds->communicate_reference();
   const tagint *tag = atom->tag;
+  std::vector<double> cut_by(flaws.size(), 0.0);
   for (int i = 0; i < atom->nlocal; i++) {
     for (int k = 0; k < bonds->bonds_of(i); k++) {
       if (!bonds->intact(i, k)) continue;    // already broken: not a flaw pair, not recounted
@@ -333,15 +348,29 @@ void FixGPDDamage::apply_flaws()
       double P[3], Q[3];
       gpd::bond_reference_segment(lower, bonds->reference_position(i), bonds->reference_position(j),
                                   bonds->reference_vector(i, k), P, Q);
-      if (gpd::first_crossed_flaw(flaws, P, Q) < 0) continue;
+      const int cut = gpd::first_crossed_flaw(flaws, P, Q, on_flaw);
+      if (cut < 0) continue;
       bonds->break_bond(i, k, gpd::BreakReason::Flaw);
+      // the closed flaw's faces take its plane as their normal (theory §4.4)
+      gpd::flaw_normal(flaws[cut], bonds->bond_column(col_face) + 3 * ((size_t) i * bonds->slots() + k));
+      if (lower) cut_by[cut] += 1.0;
     }
   }
+  std::vector<double> total(flaws.size(), 0.0);
+  MPI_Allreduce(cut_by.data(), total.data(), (int) flaws.size(), MPI_DOUBLE, MPI_SUM, world);
   const double before = bonds->broken(gpd::BreakReason::Flaw);
   bonds->commit_breaks();
-  if (comm->me == 0)
+  if (comm->me == 0) {
     utils::logmesg(lmp, "fix gpd/damage: {} flaw(s) cut {} bonds\n", flaws.size(),
                    (bigint) (bonds->broken(gpd::BreakReason::Flaw) - before));
+    for (size_t f = 0; f < flaws.size(); f++)
+      if (total[f] == 0.0)
+        error->warning(FLERR,
+                       "fix gpd/damage: flaw {} cuts no bond of the group: it lies outside the specimen, "
+                       "between particles without a bond across it, or in a part already cut by an "
+                       "earlier flaw; check its coordinates (reference configuration, box units)",
+                       f + 1);
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -404,8 +433,11 @@ void FixGPDDamage::evaluate()
       const bool same_strength = type[i] == type[j];
       const double gmean = 0.5 * (gauge[i] + gauge[j]);
       if (same_strength && heterogeneity.uniform() && gmean < SCREEN_MARGIN) continue;
+      // the bond direction from the lower to the higher atom ID: both ends test the same
+      // planes and find the same failure plane
+      const bool lower = tag[i] < bonds->partner_tag(i, k);
       gpd::Vec3 n(0.0, 0.0, 0.0);
-      for (int d = 0; d < dim; d++) n[d] = x[j][d] - x[i][d];
+      for (int d = 0; d < dim; d++) n[d] = lower ? x[j][d] - x[i][d] : x[i][d] - x[j][d];
       const double r = n.norm();
       if (r == 0.0) continue;
       n /= r;
@@ -417,6 +449,7 @@ void FixGPDDamage::evaluate()
       const gpd::PlaneFailure pf = gpd::bond_failure(st.hb, st.sigma_t, lambda, gpd::from_voigt(sv), n, cone, dim);
       if (pf.ratio < 1.0) continue;
       bonds->break_bond(i, k, pf.mode == gpd::Onset::Tension ? gpd::BreakReason::Tension : gpd::BreakReason::Shear);
+      set_face_normal(solid, i, j, t.slot(i, k), pf.normal);
       if (softening) {    // the crack opens against a cohesive traction (eqs. 24a-24c)
         bonds->set_bond_bits(i, k, gpd::bond_bits::kCohesive, 0);
         cohesive[2 * t.slot(i, k)] = r;
@@ -425,6 +458,30 @@ void FixGPDDamage::evaluate()
     }
   }
   bonds->commit_breaks();
+}
+
+// The crack face of a bond that broke: the failure plane the criterion found, pulled back to
+// the reference configuration with the mean deformation gradient of the two sides (eq. 30a).
+void FixGPDDamage::set_face_normal(const GPDSolidState &solid, int i, int j, size_t slot, const gpd::Vec3 &m)
+{
+  double *N = bonds->bond_column(col_face) + 3 * slot;
+  N[0] = N[1] = N[2] = 0.0;
+  if (solid.dim == 2) {
+    gpd::Mat<2> Fbar;
+    if (!gpd::mean_deformation_gradient<2>(gpd::load_block<2>(solid.F + 9 * (size_t) i), solid.fragment[i],
+                                           gpd::load_block<2>(solid.F + 9 * (size_t) j), solid.fragment[j], Fbar))
+      Fbar.setIdentity();
+    const gpd::Vec<2> NN = gpd::face_reference_normal<2>(Fbar, gpd::Vec<2>(m[0], m[1]));
+    N[0] = NN[0];
+    N[1] = NN[1];
+  } else {
+    gpd::Mat3 Fbar;
+    if (!gpd::mean_deformation_gradient<3>(gpd::load_block<3>(solid.F + 9 * (size_t) i), solid.fragment[i],
+                                           gpd::load_block<3>(solid.F + 9 * (size_t) j), solid.fragment[j], Fbar))
+      Fbar.setIdentity();
+    const gpd::Vec3 NN = gpd::face_reference_normal<3>(Fbar, m);
+    for (int d = 0; d < 3; d++) N[d] = NN[d];
+  }
 }
 
 // D_i of eq. 24 for the particles whose bonds changed since it was last computed

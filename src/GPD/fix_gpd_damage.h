@@ -12,6 +12,7 @@
 #include "flaw.h"
 #include "heterogeneity.h"
 #include "strength.h"
+#include "types.h"
 
 #include <string>
 #include <vector>
@@ -47,6 +48,8 @@ class FixGPDDamage : public Fix {
   // bonds whose mean gauge is below this fraction of lambda cannot fail (eq. 22e); the
   // margin covers round-off of the gauge bound
   static constexpr double SCREEN_MARGIN = 1.0 - 1e-9;
+  // a particle closer to a flaw than this fraction of h lies on it (core/flaw.h)
+  static constexpr double ON_FLAW = 1e-6;
 
   std::vector<gpd::Flaw> flaws;
   gpd::StrengthHeterogeneity heterogeneity;
@@ -64,6 +67,7 @@ class FixGPDDamage : public Fix {
   class PairGPDBond *pair;
   class FixGPDBonds *bonds;
   int col_cohesive;     // the store's per-bond column: length at break, largest opening
+  int col_face;         // the store's per-bond column: reference normal of the crack face (3)
   int damage_stale;     // the store's flag: D_i must be recomputed
 
   int nmax;
@@ -78,6 +82,7 @@ class FixGPDDamage : public Fix {
   void apply_flaws();
   void evaluate();
   void update_damage();
+  void set_face_normal(const struct GPDSolidState &solid, int i, int j, size_t slot, const gpd::Vec3 &m);
   double automatic_cone();
   void grow_work();
 };

@@ -9,6 +9,8 @@
 #include "fix_gpd_bonds.h"
 #include "pair_gpd_bond.h"
 
+#include "corrected_sph.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -33,7 +35,7 @@ using gpd::kTouch;
 
 FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), contact_distance(0.0), use_bodies(false), prescribed_bit(0), pair(nullptr), bonds(nullptr),
-    list(nullptr), nmax(0), vf(nullptr), normal(nullptr), mass_of(nullptr), ncontact(nullptr), fcontact(nullptr),
+    list(nullptr), nmax(0), vf(nullptr), normal(nullptr), mass_of(nullptr), ncontact(nullptr), fcontact(nullptr), fdot(nullptr), col_face(-1),
     fallback(false), idle(false), work(0.0), nstick(0.0), nslip(0.0)
 {
   if (narg < 5 || strcmp(arg[3], "mu_k") != 0)
@@ -137,6 +139,7 @@ FixGPDFriction::~FixGPDFriction()
   memory->destroy(mass_of);
   memory->destroy(ncontact);
   memory->destroy(fcontact);
+  memory->destroy(fdot);
 }
 
 int FixGPDFriction::setmask()
@@ -153,6 +156,7 @@ void FixGPDFriction::grow()
   memory->grow(mass_of, nmax, "gpd/friction:mass");
   memory->grow(ncontact, nmax, "gpd/friction:ncontact");
   memory->grow(fcontact, nmax, 3, "gpd/friction:fcontact");
+  memory->grow(fdot, nmax, 9, "gpd/friction:fdot");
   for (int i = 0; i < nmax; i++) fcontact[i][0] = fcontact[i][1] = fcontact[i][2] = 0.0;
   array_atom = fcontact;
 }
@@ -247,6 +251,17 @@ void FixGPDFriction::post_force(int)
   comm_fields.add(vf[0], 3, 3);
   comm_fields.add(mass_of, 1, 1);
   comm->forward_comm(this, comm_fields.width());
+  // crack faces: the rate of the sides' deformation from the predicted velocities (eq. 30b)
+  col_face = bonds->find_column("face_normal");
+  if (bonds->broken_total() > 0.0) {
+    if (dim == 2)
+      face_rates<2>();
+    else
+      face_rates<3>();
+    comm_fields.clear();
+    comm_fields.add(fdot[0], 9, dim * dim);
+    comm->forward_comm(this, comm_fields.width());
+  }
   if (use_bodies) {
     if (dim == 2)
       surface_normals<2>();
@@ -320,6 +335,29 @@ template <int D> void FixGPDFriction::surface_normals()
 }
 
 /* ----------------------------------------------------------------------
+   Fdot_i = sum_j (v_j - v_i) (x) L_i g_ij from the predicted velocities (the deformation
+   gradient of eq. 6 with velocities), for the particles with a broken bond; zero elsewhere
+------------------------------------------------------------------------- */
+
+template <int D> void FixGPDFriction::face_rates()
+{
+  const GPDSolidState solid = pair->state();
+  const gpd::BondTable t = bonds->table();
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) {
+    bool face = false;
+    for (int k = 0; k < t.bonds(i) && !face; k++) face = !t.intact(i, k);
+    if (!face || solid.fragment[i]) {
+      gpd::store_block<D>(gpd::Mat<D>::Zero(), fdot[i]);
+      continue;
+    }
+    gpd::store_block<D>(gpd::particle_deformation_gradient<D>(t, solid.bond_g, vf[0], i,
+                                                              gpd::load_correction<D>(solid.correction + 9 * (size_t) i)),
+                        fdot[i]);
+  }
+}
+
+/* ----------------------------------------------------------------------
    pass 0 counts each particle's contacts; pass 1 applies eqs. 25-27 with the reduced
    mass shared by max(n_i, n_j) contacts, so a particle pressed into many contacts is not
    over-corrected. Both ends of a pair compute the same force from the same data.
@@ -340,7 +378,7 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
   const double touch = kTouch * contact_distance;
   const double reachsq = touch * touch * (1.0 + gpd::kLateralReach * gpd::kLateralReach);
 
-  auto contact = [&](int i, int j, const Vec &n, double overlap) {
+  auto contact = [&](int i, int j, const Vec &n, const Vec &w, double overlap) {
     // a particle of the prescribed group moves as imposed: it has infinite mass for the pair
     const bool fixed_i = (mask[i] & prescribed_bit) != 0, fixed_j = (mask[j] & prescribed_bit) != 0;
     if (fixed_i && fixed_j) return;
@@ -348,8 +386,6 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
       ncontact[i] += 1.0;
       return;
     }
-    Vec w;
-    for (int d = 0; d < D; d++) w[d] = vf[j][d] - vf[i][d];
     const double mred = gpd::shared_contact_mass(mass_of[i], mass_of[j], fixed_i, fixed_j, ncontact[i], ncontact[j]);
     const gpd::FrictionLaw &lw = laws(type[i], type[j]);
     const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, overlap));
@@ -371,26 +407,43 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
     if (pass == 0) ncontact[i] = 0.0;
     if (pass == 1) fcontact[i][0] = fcontact[i][1] = fcontact[i][2] = 0.0;
   }
+  const GPDSolidState solid = pair->state();
+  const double *faces = col_face >= 0 ? bonds->bond_column(col_face) : nullptr;
+  auto relative_velocity = [&](int i, int j) {
+    Vec w;
+    for (int d = 0; d < D; d++) w[d] = vf[j][d] - vf[i][d];
+    return w;
+  };
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    // crack faces and flaw pairs: a broken bond is in contact when shorter than in the
-    // reference state
+    // crack faces and flaw pairs (theory §4.4): the face normal and the jump of eqs. 30a-b
+    // where a side has a deformation gradient and the face a normal; between two free
+    // fragments, or without a normal, the line of centres closing below the reference length
     for (int k = 0; k < bonds->bonds_of(i); k++) {
       if (bonds->intact(i, k)) continue;
       const int j = bonds->partner_index(i, k);
       if (j < 0 || !(mask[j] & groupbit)) continue;
-      const double *X = bonds->reference_vector(i, k);
-      double r0sq = 0.0, rsq = 0.0;
-      for (int d = 0; d < D; d++) {
-        r0sq += X[d] * X[d];
-        const double dx = x[j][d] - x[i][d];
-        rsq += dx * dx;
+      const double *Xr = bonds->reference_vector(i, k);
+      const Vec X = Eigen::Map<const Vec>(Xr);
+      const Vec xij = gpd::bond_vector<D>(x[0], i, j);
+      const Vec w = relative_velocity(i, j);
+      const double r0 = gpd::reference_length(Xr);
+      const double *Nr = faces ? faces + 3 * ((size_t) i * bonds->slots() + k) : nullptr;
+      gpd::Mat<D> Fbar;
+      if (Nr && (Nr[0] != 0.0 || Nr[1] != 0.0 || Nr[2] != 0.0) &&
+          gpd::mean_deformation_gradient<D>(gpd::load_block<D>(solid.F + 9 * (size_t) i), solid.fragment[i],
+                                            gpd::load_block<D>(solid.F + 9 * (size_t) j), solid.fragment[j], Fbar)) {
+        gpd::Mat<D> Fbar_dot;
+        gpd::mean_deformation_gradient<D>(gpd::load_block<D>(fdot[i]), solid.fragment[i], gpd::load_block<D>(fdot[j]),
+                                          solid.fragment[j], Fbar_dot);
+        const auto g = gpd::face_geometry<D>(Fbar, Fbar_dot, Eigen::Map<const Vec>(Nr), X, xij, w);
+        if (gpd::face_in_contact<D>(g, r0)) contact(i, j, g.n, g.rate, -g.gap);
+        continue;
       }
-      if (gpd::crack_faces_touch(rsq, r0sq)) {
+      const double rsq = xij.squaredNorm();
+      if (gpd::crack_faces_touch(rsq, r0 * r0)) {
         const double r = std::sqrt(rsq);
-        Vec n;
-        for (int d = 0; d < D; d++) n[d] = (x[j][d] - x[i][d]) / r;
-        contact(i, j, n, std::sqrt(r0sq) - r);
+        contact(i, j, Vec(xij / r), w, r0 - r);
       }
     }
     // separate bodies from the neighbor list
@@ -413,7 +466,7 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
         p_j.sharpness = normal[j][3];
         const auto g = gpd::body_contact_geometry<D>(p_i, p_j, r);
         if (g.gap < touch && g.lateral < gpd::kLateralReach * contact_distance)
-          contact(i, j, g.n, contact_distance - g.gap);
+          contact(i, j, g.n, relative_velocity(i, j), contact_distance - g.gap);
       }
     }
   }
@@ -451,5 +504,5 @@ void FixGPDFriction::restart(char *buf)
 
 double FixGPDFriction::memory_usage()
 {
-  return (double) nmax * 12 * sizeof(double);
+  return (double) nmax * 21 * sizeof(double);
 }

@@ -59,6 +59,8 @@ class FixGPDFriction : public Fix {
   double *mass_of;      // mass of local and ghost atoms
   double *ncontact;     // number of contacts of local and ghost atoms (sharing)
   double **fcontact;    // per-atom contact force (output)
+  double **fdot;        // predicted rate of the deformation gradient, rows of 9 (crack faces)
+  int col_face;         // the bond store's column of crack-face reference normals, -1 if none
   GPDCommFields comm_fields;
   bool fallback;    // the frictionless contact fix gpd/damage adds (the bond store says so)
   bool idle;        // the fallback while another gpd/friction fix handles the faces
@@ -68,6 +70,7 @@ class FixGPDFriction : public Fix {
 
   void grow();
   template <int D> void surface_normals();
+  template <int D> void face_rates();
   template <int D> void apply(int pass, double &dwork, double &dstick, double &dslip);
 };
 

@@ -559,6 +559,8 @@ GPDSolidState PairGPDBond::state() const
   s.fragment = fragment;
   s.stiffness = bonds ? bonds->atom_column(col_stiffness) : nullptr;
   s.measure = measure;
+  s.bond_g = bond_g.data();
+  s.correction = bonds ? bonds->atom_column(col_correction) : nullptr;
   s.valid = state_ready;
   return s;
 }

@@ -34,6 +34,8 @@ struct GPDSolidState {
   const int *fragment = nullptr;       // 1: free fragment or no material (F = I, no stress)
   const double *stiffness = nullptr;   // g_i = 1 - D_i^f (eq. 10c)
   const double *measure = nullptr;     // kernel measure of eqs. 4-6 (area in 2D, volume in 3D)
+  const double *bond_g = nullptr;      // g_ij, D per bond slot of the local atoms (eq. 3)
+  const double *correction = nullptr;  // L_i, rows of 9 (local atoms)
   bool valid = false;
 
   // Cauchy stress of the damaged law (eqs. 10, 10a), Voigt xx yy zz xy xz yz; zero for a

@@ -138,3 +138,37 @@ TEST(Flaw, BothEndsOfABondTestTheSameSegment)
   const double w[3] = {0, 1, 0};
   EXPECT_EQ(gpd::validate_flaw(gpd::flaw_parallelogram(c, u, w)), "");
 }
+
+TEST(Flaw, AParticleOnTheFlawGoesToTheSideOfItsNormal)
+{
+  // 2D flaw along x from (0, 0) to (1, 0): normal (0, 1); a particle at (0.5, 0) lies on it
+  const gpd::Flaw f = gpd::flaw_segment(0.0, 0.0, 1.0, 0.0);
+  double N[3];
+  gpd::flaw_normal(f, N);
+  EXPECT_EQ(N[0], 0.0);
+  EXPECT_EQ(N[1], 1.0);
+  const double on[3] = {0.5, 1e-12, 0.0}, up[3] = {0.5, 0.7, 0.0}, down[3] = {0.6, -0.7, 0.0};
+  const double tol = 1e-9;
+  // on the flaw = on the upper side: bonds to the lower side are cut, to the upper are kept
+  EXPECT_TRUE(gpd::segment_crosses_flaw(f, on, down, tol));
+  EXPECT_TRUE(gpd::segment_crosses_flaw(f, down, on, tol));
+  EXPECT_FALSE(gpd::segment_crosses_flaw(f, on, up, tol));
+  EXPECT_FALSE(gpd::segment_crosses_flaw(f, up, on, tol));
+  // a bond along the flaw between two particles on it is not cut
+  const double on2[3] = {0.8, -1e-12, 0.0};
+  EXPECT_FALSE(gpd::segment_crosses_flaw(f, on, on2, tol));
+  // beyond the end of the flaw nothing is cut; its end points are part of it
+  const double far_up[3] = {1.5, 0.5, 0.0}, far_down[3] = {1.5, -0.5, 0.0};
+  EXPECT_FALSE(gpd::segment_crosses_flaw(f, far_up, far_down, tol));
+  const double end_up[3] = {1.0, 0.5, 0.0}, end_down[3] = {1.0, -0.5, 0.0};
+  EXPECT_TRUE(gpd::segment_crosses_flaw(f, end_up, end_down, tol));
+  // 3D: the same rule for a plane
+  const double c[3] = {0, 0, 0}, u[3] = {1, 0, 0}, v[3] = {0, 1, 0};
+  const gpd::Flaw g = gpd::flaw_parallelogram(c, u, v);
+  const double p_on[3] = {0.5, 0.5, 0.0}, p_up[3] = {0.5, 0.5, 0.6}, p_down[3] = {0.4, 0.5, -0.6};
+  EXPECT_TRUE(gpd::segment_crosses_flaw(g, p_on, p_down, tol));
+  EXPECT_FALSE(gpd::segment_crosses_flaw(g, p_on, p_up, tol));
+  // position uncertainty grows with the magnitude of the end points
+  EXPECT_LT(gpd::flaw_position_uncertainty(f), 1e-14);
+  EXPECT_GT(gpd::flaw_position_uncertainty(gpd::flaw_segment(-1e13, 0.0, 1e13, 0.0)), 1e-3);
+}

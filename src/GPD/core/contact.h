@@ -91,6 +91,64 @@ inline bool crack_faces_touch(double r2, double r0sq)
   return r2 < kTouch * kTouch * r0sq && r2 > 0.0;
 }
 
+// Crack and flaw faces as an interface (theory §4.4). A broken bond i-j stands for the patch
+// of crack face between its particles; the face has a unit normal N in the reference
+// configuration (a flaw's plane, or the failure plane found when the bond broke), carried to
+// the current configuration with the mean deformation gradient of the two sides (Nanson),
+//   n = Fbar^-T N / |Fbar^-T N|,  oriented from i to j (N.X_ij > 0),                (eq. 30a)
+// and the relative motion of the two sides is the jump, the part of the bond vector that the
+// deformation of the sides does not explain, and its rate predicted for the end of the step,
+//   e = x_ij - Fbar X_ij,   e_dot = w_ij - Fbar_dot X_ij,                          (eq. 30b)
+// split along n: the normal gap e.n (negative when the faces interpenetrate) and the slip.
+// Normal contact and Coulomb friction act on e_dot through eqs. 25-27, so a face transmits no
+// shear without friction and slides at tau = mu sigma_n whatever its angle to the lattice.
+// Fbar = (F_i + F_j) / 2 over the sides that carry a deformation gradient.
+template <int D> struct FaceGeometry {
+  Vec<D> n = Vec<D>::Zero();      // current unit normal from i to j
+  double gap = 0.0;               // normal jump e.n
+  double slip = 0.0;              // |e - (e.n) n|
+  Vec<D> rate = Vec<D>::Zero();   // predicted jump rate
+};
+
+// Fbar of eq. 30a-b: the mean over the sides that are not free fragments (a fragment has no
+// deformation gradient); false when neither side has one.
+template <int D>
+inline bool mean_deformation_gradient(const Mat<D> &Fi, bool fragment_i, const Mat<D> &Fj, bool fragment_j, Mat<D> &Fbar)
+{
+  if (fragment_i && fragment_j) return false;
+  Fbar = fragment_i ? Fj : fragment_j ? Fi : Mat<D>(0.5 * (Fi + Fj));
+  return true;
+}
+
+// The reference normal N of a face whose current normal is n (the inverse of eq. 30a).
+template <int D> inline Vec<D> face_reference_normal(const Mat<D> &Fbar, const Vec<D> &n)
+{
+  const Vec<D> N = Fbar.transpose() * n;
+  return N / N.norm();
+}
+
+template <int D>
+inline FaceGeometry<D> face_geometry(const Mat<D> &Fbar, const Mat<D> &Fbar_dot, const Vec<D> &N, const Vec<D> &X,
+                                     const Vec<D> &x, const Vec<D> &w)
+{
+  FaceGeometry<D> g;
+  Vec<D> n = Fbar.inverse().transpose() * N;
+  if (N.dot(X) < 0.0) n = -n;
+  g.n = n / n.norm();
+  const Vec<D> e = x - Fbar * X;
+  g.gap = e.dot(g.n);
+  g.slip = (e - g.gap * g.n).norm();
+  g.rate = w - Fbar_dot * X;
+  return g;
+}
+
+// A face pair is in contact while its gap is closed (within the touch band of its reference
+// length r0) and its slip has not carried the two particles past each other (slip < r0).
+template <int D> inline bool face_in_contact(const FaceGeometry<D> &g, double r0)
+{
+  return g.gap < (kTouch - 1.0) * r0 && g.slip < r0 && std::isfinite(g.gap);
+}
+
 // Mass of a contact pair for eqs. 25-27: the reduced mass m_i m_j / (m_i + m_j), or the mass of
 // the free particle when the other moves as prescribed (infinite mass), divided by the larger
 // contact count of the two (the prescribed one's count does not matter), so that a particle

@@ -46,6 +46,7 @@ PlaneFailure bond_failure(const HoekBrown &hb, double sigma_t, double lambda, co
                           double cone, int dim)
 {
   PlaneFailure best = plane_failure(hb, sigma_t, lambda, plane_traction(sigma, n));
+  best.normal = n;
   if (cone <= 0.0) return best;
 
   // principal directions (in-plane in 2D): e_max most tensile, e_min most compressive
@@ -91,7 +92,8 @@ PlaneFailure bond_failure(const HoekBrown &hb, double sigma_t, double lambda, co
   }
   for (int c = 0; c < ncand; ++c) {
     const Vec3 m = nearest_in_cone(n, cand[c], cone);
-    const PlaneFailure pf = plane_failure(hb, sigma_t, lambda, plane_traction(sigma, m));
+    PlaneFailure pf = plane_failure(hb, sigma_t, lambda, plane_traction(sigma, m));
+    pf.normal = m;
     if (pf.ratio > best.ratio) best = pf;
   }
   return best;

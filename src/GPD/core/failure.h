@@ -34,6 +34,7 @@ inline PlaneTraction plane_traction(const Mat3 &sigma, const Vec3 &n)
 struct PlaneFailure {
   double ratio = 0.0;
   Onset mode = Onset::None;    // the mode that governs (Tension or Shear), None if ratio is 0
+  Vec3 normal = Vec3::Zero();  // unit normal of the governing plane (bond_failure; the crack face)
 };
 
 PlaneFailure plane_failure(const HoekBrown &hb, double sigma_t, double lambda, const PlaneTraction &tr);

@@ -2,6 +2,9 @@
 
 #include "types.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace gpd {
@@ -87,19 +90,54 @@ bool segment_crosses_rectangle_3d(const double P[3], const double Q[3], const do
   return s >= 0.0 && s <= 1.0 && w >= 0.0 && w <= 1.0;
 }
 
-bool segment_crosses_flaw(const Flaw &f, const double P[3], const double Q[3])
+bool segment_crosses_flaw(const Flaw &f, const double P[3], const double Q[3], double on_flaw)
 {
+  double Nn[3];
+  flaw_normal(f, Nn);
+  const Vec3 N(Nn[0], Nn[1], Nn[2]), p(f.p[0], f.p[1], f.p[2]);
+  const Vec3 a(P[0], P[1], P[2]), b(Q[0], Q[1], Q[2]);
+  // signed distances to the flaw's line or plane; an end on it goes to the side of N
+  auto side = [&](double d) { return std::fabs(d) <= on_flaw ? std::max(on_flaw, 1e-300) : d; };
+  const double dP = side(N.dot(a - p)), dQ = side(N.dot(b - p));
+  if (!(dP * dQ < 0.0)) return false;
+  const Vec3 x = a + (dP / (dP - dQ)) * (b - a) - p;    // crossing point relative to the flaw
+  const Vec3 u(f.u[0], f.u[1], f.u[2]);
   if (f.dim == 2) {
-    const double B[2] = {f.p[0] + f.u[0], f.p[1] + f.u[1]};
-    return segment_crosses_segment_2d(P, Q, f.p, B);
+    const double s = x.dot(u) / u.dot(u);
+    return s >= 0.0 && s <= 1.0;
   }
-  return segment_crosses_rectangle_3d(P, Q, f.p, f.u, f.v);
+  const Vec3 v(f.v[0], f.v[1], f.v[2]);
+  const double uu = u.dot(u), uv = u.dot(v), vv = v.dot(v);
+  const double xu = x.dot(u), xv = x.dot(v);
+  const double det = uu * vv - uv * uv;
+  const double s = (xu * vv - xv * uv) / det, w = (xv * uu - xu * uv) / det;
+  return s >= 0.0 && s <= 1.0 && w >= 0.0 && w <= 1.0;
 }
 
-int first_crossed_flaw(const std::vector<Flaw> &flaws, const double P[3], const double Q[3])
+double flaw_position_uncertainty(const Flaw &f)
+{
+  double m = 0.0;
+  for (int d = 0; d < 3; d++)
+    m = std::max({m, std::fabs(f.p[d]), std::fabs(f.p[d] + f.u[d]), std::fabs(f.p[d] + f.v[d]),
+                  std::fabs(f.p[d] + f.u[d] + f.v[d])});
+  return 8.0 * std::numeric_limits<double>::epsilon() * m;
+}
+
+void flaw_normal(const Flaw &f, double N[3])
+{
+  Vec3 n;
+  if (f.dim == 2)
+    n = Vec3(-f.u[1], f.u[0], 0.0);
+  else
+    n = Vec3(f.u[0], f.u[1], f.u[2]).cross(Vec3(f.v[0], f.v[1], f.v[2]));
+  n /= n.norm();
+  for (int d = 0; d < 3; d++) N[d] = n[d];
+}
+
+int first_crossed_flaw(const std::vector<Flaw> &flaws, const double P[3], const double Q[3], double on_flaw)
 {
   for (size_t k = 0; k < flaws.size(); k++)
-    if (segment_crosses_flaw(flaws[k], P, Q)) return (int) k;
+    if (segment_crosses_flaw(flaws[k], P, Q, on_flaw)) return (int) k;
   return -1;
 }
 

@@ -29,10 +29,24 @@ bool segment_crosses_segment_2d(const double P[2], const double Q[2], const doub
 bool segment_crosses_rectangle_3d(const double P[3], const double Q[3], const double C[3], const double U[3],
                                   const double V[3]);
 
-bool segment_crosses_flaw(const Flaw &f, const double P[3], const double Q[3]);
+// Does the reference segment P->Q of a bond cross the flaw (theory §3.4)? An end point within
+// `on_flaw` of the flaw's line (2D) or plane (3D) counts as lying on the side its normal
+// points to (flaw_normal), so a particle that lies on a flaw keeps its bonds on that side and
+// loses those that cross to the other; a bond parallel to the flaw never crosses it. The
+// crossing point must lie on the flaw, its edges included.
+bool segment_crosses_flaw(const Flaw &f, const double P[3], const double Q[3], double on_flaw = 0.0);
+
+// The finest distance at which the flaw's position is known near the origin of its
+// coordinates, given the magnitudes of its end points (about 8 machine epsilons of the
+// largest): a flaw whose end points are so far away that this exceeds the on-flaw tolerance
+// cannot place particles on a side reliably.
+double flaw_position_uncertainty(const Flaw &f);
+
+// Unit normal of the flaw's plane (2D: of its line, in the plane).
+void flaw_normal(const Flaw &f, double N[3]);
 
 // Index of the first flaw the segment P->Q crosses, -1 if none.
-int first_crossed_flaw(const std::vector<Flaw> &flaws, const double P[3], const double Q[3]);
+int first_crossed_flaw(const std::vector<Flaw> &flaws, const double P[3], const double Q[3], double on_flaw = 0.0);
 
 // The reference segment of a bond that both of its ends test: from the reference position of
 // the end with the lower atom ID along the bond vector from that end. x0_i, x0_j: unwrapped
