@@ -40,14 +40,18 @@ Set-up (both dimensions):
     periods of the sliding halves' free oscillation.
 
 Measured sliding stress (the definition):
-  * mu > 0: W(strain) the frictional work (fix gpd/friction, f_fric[1]); its late rate k =
-    the least-squares slope dW/d(strain) over the last 40 % of the run; the onset of steady
-    sliding e_on = the first strain at which dW/d(strain), taken over a window of 5 % of the
-    run, reaches 0.8 k.  Sliding stress = the mean axial stress over [e_on, strain_end]
-    (its standard deviation and the peak are reported too).
+  * mu > 0: W(strain) the frictional work (fix gpd/friction, f_fric[1]); its rate
+    dW/d(strain) taken over windows of 5 % of the run; the onset of sliding e_on = the first
+    strain at which that rate reaches half its maximum over the run (the rate jumps by
+    orders of magnitude when the joint slides; its later value falls in some cases, so the
+    maximum, not the late rate, is the reference).  Sliding stress = the mean axial stress
+    over [e_on, strain_end] (its standard deviation is reported too).
   * mu = 0 (no frictional work): the mean axial stress over the second half of the run.
-  * Slid or not: the late tangent modulus (least-squares slope of the axial stress over the
-    last 40 % of the run) against the elastic E': slid when below 0.25 E'.  A case that did not slide has no sliding stress (reported as its final stress).
+  * Also reported: the peak axial stress (the onset of sliding, before the plateau) and its
+    ratio to Jaeger; the slip at the end, estimated from the inelastic axial shortening
+    (strain_end - (sigma_end - sigma_start) / E') * height / sin(beta).
+  * Slid or not: slid when the axial stress at the end (mean over the last 10 % of the run)
+    is below sigma_start + 0.5 E' strain_end (half the elastic rise).  A case that did not slide has no sliding stress (reported as its final stress).
 
 Targets (the issue): mu = 0.3, 0.5, 0.7 at >= 4 angles, measured / Jaeger within 10 %
 (0.9 <= ratio <= 1.1); mu = 0: (sigma_1 - sigma_3) / sigma_3 <= 0.1; locked angles
@@ -74,6 +78,53 @@ LMP = BIN / "lmp"
 MPIRUN = BIN / "mpirun"
 WORK = HERE / "work"
 FIG = REPO / "doc" / "figures"
+PLUGIN = BIN.parent / "lib" / f"python{sys.version_info.major}.{sys.version_info.minor}" / "site-packages" / "lammps_gpd" / "gpdplugin.so"
+
+
+def plugin_id():
+    """sha1 (10 hex digits) and mtime of the installed plugin: it may be rebuilt during a sweep."""
+    import hashlib
+    try:
+        return (hashlib.sha1(PLUGIN.read_bytes()).hexdigest()[:10] + " "
+                + time.strftime("%H:%M:%S", time.gmtime(PLUGIN.stat().st_mtime)))
+    except OSError:
+        return "unknown"
+
+
+def wait_plugin_stable(quiet=30.0):
+    """Wait until the plugin file has not changed for `quiet` seconds (a rebuild is installing it)."""
+    for _ in range(60):
+        try:
+            age = time.time() - PLUGIN.stat().st_mtime
+        except OSError:
+            age = 0.0
+        if age >= quiet:
+            return
+        time.sleep(quiet - age + 1.0)
+
+
+def launch(cmd, cwd, tag, attempts=3):
+    """Run cmd; on failure (e.g. the plugin .so replaced under the run) keep the log as
+    log.<tag>.fail<k>, wait for a stable plugin and retry.  Returns (ok, rusage)."""
+    for attempt in range(1, attempts + 1):
+        wait_plugin_stable()
+        p = subprocess.Popen(cmd, cwd=cwd, env=dict(os.environ, OMP_NUM_THREADS="1"))
+        _, status, ru = os.wait4(p.pid, 0)
+        if os.waitstatus_to_exitcode(status) == 0:
+            return True, ru
+        log = pathlib.Path(cwd) / f"log.{tag}"
+        if log.exists():
+            log.rename(pathlib.Path(cwd) / f"log.{tag}.fail{attempt}")
+        print(f"  {tag}: failed (attempt {attempt})", flush=True)
+    return False, ru
+
+
+def git_head():
+    try:
+        return subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True).stdout.strip()
+    except OSError:
+        return "unknown"
 
 E, NU = 69e9, 0.26
 CP = 5644.3                    # P-wave speed reported by pair gpd/bond (m/s)
@@ -171,21 +222,17 @@ def run_case(dim, mu, beta, dx, ranks, rate, dump=False):
         cmd += ["-var", k, repr(v) if isinstance(v, float) else str(v)]
     if dump:
         cmd += ["-var", "dumpevery", str(max(1, round(eend / (rate * 3e-5 * dx)) // 12))]
-    env = dict(os.environ, OMP_NUM_THREADS="1")
     t0 = time.time()
-    for attempt in range(2):           # the plugin may be replaced under a run: retry once
-        p = subprocess.Popen(cmd, cwd=WORK, env=env)
-        _, status, ru = os.wait4(p.pid, 0)
-        if os.waitstatus_to_exitcode(status) == 0:
-            break
-        print(f"  {tag}: failed (attempt {attempt + 1})", flush=True)
-    else:
-        raise RuntimeError(f"{tag} failed twice")
+    plug = plugin_id()
+    ok, ru = launch(cmd, WORK, tag)
+    if not ok:
+        return dict(failed=tag)
     wall = time.time() - t0
     h = np.loadtxt(WORK / f"{tag}.txt")
     out = dict(dim=dim, mu=mu, beta=beta, dx=dx, ranks=ranks, rate=rate, width=width, height=height,
-               strain_end=eend, wall_s=wall, cpu_s=ru.ru_utime + ru.ru_stime, tag=tag)
-    out.update(measure(h, mu, dim))
+               strain_end=eend, wall_s=wall, cpu_s=ru.ru_utime + ru.ru_stime, tag=tag,
+               plugin=sorted({plug, plugin_id()}))
+    out.update(measure(h, mu, dim, beta, height, dx))
     out["theory"] = jaeger(beta, mu)
     if dump:
         out["face"] = face_series(WORK / f"{tag}.dump", dim, beta, dx)
@@ -207,30 +254,34 @@ def modulus(dim):
     return E / (1.0 - NU * NU) if dim == 2 else E
 
 
-def measure(h, mu, dim):
+def measure(h, mu, dim, beta, height, dx):
     e, s, w = h[:, 1], h[:, 2], h[:, 3]
     n = len(e)
     span = e[-1] - e[0]
     late = e >= e[0] + 0.6 * span
-    early = e <= e[0] + 0.1 * span
-    e_late, e0 = slope(e[late], s[late]), slope(e[early], s[early])
-    slid = e_late < 0.25 * modulus(dim)
+    end = e >= e[0] + 0.9 * span
+    s_end = float(s[end].mean())
+    # slid: the stress at the end is below half of the elastic line's rise
+    slid = s_end < s[0] + 0.5 * modulus(dim) * e[-1]
     e_on = None
     if mu > 0.0:
-        k = slope(e[late], w[late])
         win = max(2, n // 20)
         rate = (w[win:] - w[:-win]) / (e[win:] - e[:-win])
-        hit = np.nonzero(rate >= 0.8 * k)[0] if k > 0 else []
+        hit = np.nonzero(rate >= 0.5 * rate.max())[0] if rate.max() > 0 else []
         if len(hit):
             e_on = float(e[hit[0] + win // 2])
     else:
         e_on = float(e[0] + 0.5 * span)
     sel = e >= e_on if e_on is not None else e >= e[-1]
     plateau = float(s[sel].mean())
+    # slip at the end, estimated from the inelastic axial shortening: its component along the
+    # axis is slip * sin(beta)
+    inel = max(0.0, e[-1] - (s_end - s[0]) / modulus(dim)) * height
     nstick, nslip = (h[-1, 4], h[-1, 5]) if h.shape[1] > 5 else (math.nan, math.nan)
     return dict(slid=bool(slid), e_on=e_on, sigma1=plateau, sigma1_std=float(s[sel].std()),
-                sigma1_peak=float(s.max()), sigma1_final=float(s[-1]), sigma_start=float(s[0]),
-                measured=(plateau - SIG3) / SIG3, modulus_initial=e0, modulus_late=e_late,
+                sigma1_peak=float(s.max()), strain_peak=float(e[int(np.argmax(s))]),
+                sigma1_final=s_end, sigma_start=float(s[0]),
+                measured=(plateau - SIG3) / SIG3, slip_end_dx=inel / math.sin(math.radians(beta)) / dx,
                 work_final=float(w[-1]), pairs0=float(h[0, 4] + h[0, 5]) if h.shape[1] > 5 else math.nan,
                 pairs_end=float(nstick + nslip), pairs_slip_end=float(nslip),
                 curve=h[:: max(1, n // 300), 1:4].tolist())
@@ -247,6 +298,7 @@ def judge(r):
         r["ratio"] = r["measured"] / r["theory"] if r["slid"] else math.nan
         # the issue's target is on sigma_1 itself; the ratio of sigma_1 - sigma_3 is also reported
         r["ratio_sigma1"] = r["sigma1"] / (SIG3 * (1.0 + r["theory"])) if r["slid"] else math.nan
+        r["ratio_peak"] = r["sigma1_peak"] / (SIG3 * (1.0 + r["theory"])) if r["slid"] else math.nan
         ok = r["slid"] and abs(r["ratio_sigma1"] - 1.0) <= TOL
         r["verdict"] = "pass" if ok else ("miss" if r["slid"] else "miss (no slide)")
 
@@ -279,11 +331,15 @@ def main():
             out = list(ex.map(lambda c: run_case(args.dim, c[0], c[1], args.dx, args.ranks, args.rate,
                                                    args.dump), cases))
         wall = time.time() - t0
+        failed = [r["failed"] for r in out if "failed" in r]
+        out = [r for r in out if "failed" not in r]
+        if failed:
+            print("FAILED runs (not in the results):", " ".join(failed))
         cpu = sum(r["cpu_s"] for r in out)
         print(f"runtime: {wall:.0f} s wall with {jobs} process(es) of {args.ranks} rank(s) at once "
               f"on {os.cpu_count()} cores, {cpu:.0f} s CPU summed over {len(out)} runs "
               f"(load average {os.getloadavg()[0]:.1f})")
-        meta = dict(wall_s=wall, cpu_s=cpu, load=os.getloadavg()[0], date=time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+        meta = dict(failed=failed, git=git_head(), plugins=sorted({p for r in out for p in r["plugin"]}), wall_s=wall, cpu_s=cpu, load=os.getloadavg()[0], date=time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
                     dx=args.dx, ranks=args.ranks, rate=args.rate)
         if check:
             res.setdefault("checks", []).append(dict(meta, dim=args.dim, cases=out))
@@ -299,8 +355,9 @@ def fmt(x, d=3):
 
 def table(cases):
     lines = ["| mu | beta (deg) | height (mm) | measured sigma_1 (MPa) | Jaeger sigma_1 (MPa) | ratio sigma_1 | "
-             "(s1-s3)/s3 measured | (s1-s3)/s3 Jaeger | ratio (s1-s3) | std / peak (MPa) | pairs in contact end/start | verdict |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "(s1-s3)/s3 measured | (s1-s3)/s3 Jaeger | ratio (s1-s3) | std (MPa) | peak (MPa) | ratio peak | "
+             "slip at end (dx) | pairs in contact end/start | verdict |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in sorted(cases, key=lambda r: (r["mu"], r["beta"])):
         th = r["theory"]
         s1th = SIG3 * (1 + th) / 1e6 if math.isfinite(th) else math.inf
@@ -312,7 +369,8 @@ def table(cases):
             meas = f"{r['sigma1'] / 1e6:.1f}"
         lines.append(f"| {r['mu']:g} | {r['beta']:g} | {r['height'] * 1e3:.0f} | {meas} | {fmt(s1th, 1)} | "
                      f"{fmt(r.get('ratio_sigma1', math.nan))} | {r['measured']:.3f} | {fmt(th)} | {fmt(r['ratio'])} | "
-                     f"{r['sigma1_std'] / 1e6:.1f} / {r['sigma1_peak'] / 1e6:.1f} | "
+                     f"{r['sigma1_std'] / 1e6:.1f} | {r['sigma1_peak'] / 1e6:.1f} | {fmt(r.get('ratio_peak', math.nan))} | "
+                     f"{r['slip_end_dx']:.2f} | "
                      f"{r['pairs_end']:.0f}/{r['pairs0']:.0f} | {r['verdict']} |")
     return lines
 
@@ -322,8 +380,10 @@ def worst(cases):
     out = []
     if fin:
         w = max(fin, key=lambda r: abs(r.get("ratio_sigma1", math.nan) - 1) if r["slid"] else math.inf)
-        out.append(f"worst sigma_1 ratio: mu {w['mu']:g}, beta {w['beta']:g}: {fmt(w.get('ratio_sigma1'))} "
+        out.append(f"worst sigma_1 ratio (plateau): mu {w['mu']:g}, beta {w['beta']:g}: {fmt(w.get('ratio_sigma1'))} "
                    f"((s1-s3) ratio {fmt(w['ratio'])})")
+        w = max(fin, key=lambda r: abs(r.get("ratio_peak", math.nan) - 1) if r["slid"] else math.inf)
+        out.append(f"worst peak ratio: mu {w['mu']:g}, beta {w['beta']:g}: {fmt(w.get('ratio_peak'))}")
     z = [r for r in cases if r["mu"] == 0]
     if z:
         w = max(z, key=lambda r: abs(r["measured"]))
@@ -346,7 +406,8 @@ def report(res):
             continue
         lines += [f"## {title}", "",
                   f"Run {sec['date']}, {sec['wall_s']:.0f} s wall ({sec['cpu_s']:.0f} s CPU summed, "
-                  f"load average {sec['load']:.1f} on 2 cores).", ""]
+                  f"load average {sec['load']:.1f} on 2 cores); git {sec.get('git', '?')}, plugin (sha1, mtime) "
+                  f"{', '.join(sec.get('plugins', []))}.", ""]
         lines += table(sec["cases"]) + [""] + ["* " + w for w in worst(sec["cases"])] + [""]
     checks = res.get("checks", [])
     if checks:
@@ -392,6 +453,9 @@ def figure(res):
             kw = dict(color=col, mfc=col if fill else "none", ms=6 if fill else 8, ls="none")
             if r["slid"]:
                 ax.plot(r["beta"], max(r["measured"], floor), mk, **kw)
+                if mu > 0:
+                    ax.plot(r["beta"] + (0.8 if dim == 3 else 0.0), (r["sigma1_peak"] - SIG3) / SIG3, "_",
+                            color=col, ms=9, mew=1.5)
             else:      # did not slide: the stress at the end, a lower bound
                 y = (r["sigma1_final"] - SIG3) / SIG3
                 ax.plot(r["beta"], y, mk, **kw)
@@ -400,12 +464,14 @@ def figure(res):
     ax.plot([], [], "ko", label="GPD plane strain")
     ax.plot([], [], "ks", mfc="none", ms=8, label="GPD 3D")
     ax.plot([], [], "C3o", label="GPD mu 0 (slides at once)")
+    ax.plot([], [], "k_", ms=9, mew=1.5, label="peak (onset of sliding)")
     ax.set_yscale("log")
     ax.set_ylim(floor * 0.8, 30)
     ax.set_xlim(5, 90)
     ax.set_xlabel("angle beta between the loading axis and the joint normal (deg)")
     ax.set_ylabel("(sigma_1 - sigma_3) / sigma_3 at slip")
-    ax.set_title("Joint slip, sigma_3 = 20 MPa (arrows: locked, no slide)", fontsize=9)
+    ax.set_title("Joint slip, sigma_3 = 20 MPa: plateau mean (markers), peak (dashes); "
+                 "arrows: locked, no slide", fontsize=8)
     ax.legend(fontsize=7, loc="upper center", ncol=2)
     fig.tight_layout()
     fig.savefig(FIG / "joint_slip.png", dpi=130)

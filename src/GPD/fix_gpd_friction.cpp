@@ -156,7 +156,7 @@ void FixGPDFriction::grow()
   memory->grow(mass_of, nmax, "gpd/friction:mass");
   memory->grow(ncontact, nmax, "gpd/friction:ncontact");
   memory->grow(fcontact, nmax, 3, "gpd/friction:fcontact");
-  memory->grow(fdot, nmax, 9, "gpd/friction:fdot");
+  memory->grow(fdot, nmax, 12, "gpd/friction:fdot");
   for (int i = 0; i < nmax; i++) fcontact[i][0] = fcontact[i][1] = fcontact[i][2] = 0.0;
   array_atom = fcontact;
 }
@@ -259,7 +259,8 @@ void FixGPDFriction::post_force(int)
     else
       face_rates<3>();
     comm_fields.clear();
-    comm_fields.add(fdot[0], 9, dim * dim);
+    comm_fields.add(fdot[0], 12, dim * dim);
+    comm_fields.add(fdot[0] + 9, 12, dim);
     comm->forward_comm(this, comm_fields.width());
   }
   if (use_bodies) {
@@ -349,11 +350,13 @@ template <int D> void FixGPDFriction::face_rates()
     for (int k = 0; k < t.bonds(i) && !face; k++) face = !t.intact(i, k);
     if (!face || solid.fragment[i]) {
       gpd::store_block<D>(gpd::Mat<D>::Zero(), fdot[i]);
+      for (int d = 0; d < 3; d++) fdot[i][9 + d] = 0.0;
       continue;
     }
-    gpd::store_block<D>(gpd::particle_deformation_gradient<D>(t, solid.bond_g, vf[0], i,
-                                                              gpd::load_correction<D>(solid.correction + 9 * (size_t) i)),
-                        fdot[i]);
+    const gpd::Mat<D> L = gpd::load_correction<D>(solid.correction + 9 * (size_t) i);
+    gpd::store_block<D>(gpd::particle_deformation_gradient<D>(t, solid.bond_g, vf[0], i, L), fdot[i]);
+    const gpd::Vec<D> s = gpd::surface_vector<D>(t, solid.bond_g, i, L);
+    for (int d = 0; d < 3; d++) fdot[i][9 + d] = d < D ? s[d] : 0.0;
   }
 }
 
@@ -378,7 +381,7 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
   const double touch = kTouch * contact_distance;
   const double reachsq = touch * touch * (1.0 + gpd::kLateralReach * gpd::kLateralReach);
 
-  auto contact = [&](int i, int j, const Vec &n, const Vec &w, double overlap) {
+  auto contact = [&](int i, int j, const Vec &n, const Vec &w, double overlap, double c_i = 1.0, double c_j = 1.0) {
     // a particle of the prescribed group moves as imposed: it has infinite mass for the pair
     const bool fixed_i = (mask[i] & prescribed_bit) != 0, fixed_j = (mask[j] & prescribed_bit) != 0;
     if (fixed_i && fixed_j) return;
@@ -386,7 +389,8 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
       ncontact[i] += 1.0;
       return;
     }
-    const double mred = gpd::shared_contact_mass(mass_of[i], mass_of[j], fixed_i, fixed_j, ncontact[i], ncontact[j]);
+    const double mred =
+        gpd::face_contact_mass(mass_of[i], mass_of[j], c_i, c_j, fixed_i, fixed_j, ncontact[i], ncontact[j]);
     const gpd::FrictionLaw &lw = laws(type[i], type[j]);
     const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, overlap));
     if (c.mode == gpd::ContactMode::Open) return;
@@ -437,7 +441,12 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
         gpd::mean_deformation_gradient<D>(gpd::load_block<D>(fdot[i]), solid.fragment[i], gpd::load_block<D>(fdot[j]),
                                           solid.fragment[j], Fbar_dot);
         const auto g = gpd::face_geometry<D>(Fbar, Fbar_dot, Eigen::Map<const Vec>(Nr), X, xij, w);
-        if (gpd::face_in_contact<D>(g, r0)) contact(i, j, g.n, g.rate, -g.gap);
+        if (gpd::face_in_contact<D>(g, r0)) {
+          // the response of the jump to the pair force (eq. 30c): each side's weight in Fbar
+          const double wi = solid.fragment[i] ? 0.0 : solid.fragment[j] ? 1.0 : 0.5, wj = 1.0 - wi;
+          const Vec si = Eigen::Map<const Vec>(fdot[i] + 9), sj = Eigen::Map<const Vec>(fdot[j] + 9);
+          contact(i, j, g.n, g.rate, -g.gap, 1.0 - wi * si.dot(X), 1.0 + wj * sj.dot(X));
+        }
         continue;
       }
       const double rsq = xij.squaredNorm();

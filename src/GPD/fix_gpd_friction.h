@@ -59,7 +59,8 @@ class FixGPDFriction : public Fix {
   double *mass_of;      // mass of local and ghost atoms
   double *ncontact;     // number of contacts of local and ghost atoms (sharing)
   double **fcontact;    // per-atom contact force (output)
-  double **fdot;        // predicted rate of the deformation gradient, rows of 9 (crack faces)
+  double **fdot;        // predicted rate of the deformation gradient (rows of 9), then the
+                        // surface vector s_i (3) of the particles with a broken bond
   int col_face;         // the bond store's column of crack-face reference normals, -1 if none
   GPDCommFields comm_fields;
   bool fallback;    // the frictionless contact fix gpd/damage adds (the bond store says so)

@@ -3,7 +3,9 @@
 // transmits no shear; a sliding face carries tau = mu sigma_n whatever its angle to the
 // lattice (the bond directions of the pairs across it); the normal approach is stopped; the
 // pair force is the same from both ends (momentum).
+#include "bond_cloud.h"
 #include "contact.h"
+#include "corrected_sph.h"
 
 #include <gtest/gtest.h>
 
@@ -176,4 +178,61 @@ TEST(FaceContact, JumpIgnoresTheDeformationOfTheSides)
   EXPECT_FALSE(gpd::face_in_contact<2>(open, X.norm()));
   const auto past = gpd::face_geometry<2>(F, Fd, N, X, Vec<2>(F * X + 2.0 * Vec<2>(-g.n[1], g.n[0])), w);
   EXPECT_FALSE(gpd::face_in_contact<2>(past, X.norm()));
+}
+
+// eq. 30c: a pair force F on j (and -F on i) changes the predicted jump rate of the pair by
+// dt F (c_i / m_i + c_j / m_j), through the velocities and the deformation-gradient rates of
+// the two sides (the sides' other particles keep their velocities).
+TEST(FaceContact, JumpResponseToAPairForce)
+{
+  // two half lattices (spacing 1) separated by the plane y = 0.5, a bond table per side
+  std::vector<Vec<2>> X;
+  for (int a = -5; a <= 5; ++a)
+    for (int b = -4; b <= 5; ++b) X.push_back(Vec<2>(a, b));
+  const gpd::Kernel W(gpd::KernelType::CubicSpline, 2, 1.5);
+  const gpd_test::BondCloud<2> cloud(X, std::vector<double>(X.size(), 1.0), W,
+                                     [&](int i, int j) { return (X[i][1] - 0.5) * (X[j][1] - 0.5) < 0.0; });
+  const gpd::BondTable t = cloud.table();
+  const int n = (int) X.size();
+  std::vector<Mat<2>> L(n);
+  for (int i = 0; i < n; ++i) ASSERT_TRUE(gpd::correction_from_shape<2>(gpd::shape_matrix<2>(t, cloud.g.data(), i), L[i]));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> v(3 * n, 0.0);
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < 2; ++d) v[3 * i + d] = u(rng);
+  auto find = [&](double x, double y) {
+    for (int i = 0; i < n; ++i)
+      if (X[i][0] == x && X[i][1] == y) return i;
+    return -1;
+  };
+  auto rate = [&](const std::vector<double> &vel, int i, int j) {
+    const Mat<2> Fdi = gpd::particle_deformation_gradient<2>(t, cloud.g.data(), vel.data(), i, L[i]);
+    const Mat<2> Fdj = gpd::particle_deformation_gradient<2>(t, cloud.g.data(), vel.data(), j, L[j]);
+    const Vec<2> w = gpd::bond_vector<2>(vel.data(), i, j);
+    return Vec<2>(w - 0.5 * (Fdi + Fdj) * (X[j] - X[i]));
+  };
+  for (const auto &pr : {std::make_pair(Vec<2>(0, 0), Vec<2>(0, 1)), std::make_pair(Vec<2>(0, 0), Vec<2>(1, 2)),
+                         std::make_pair(Vec<2>(-1, -1), Vec<2>(0, 1))}) {
+    const int i = find(pr.first[0], pr.first[1]), j = find(pr.second[0], pr.second[1]);
+    ASSERT_GE(i, 0);
+    ASSERT_GE(j, 0);
+    const Vec<2> Xij = X[j] - X[i];
+    const Vec<2> si = gpd::surface_vector<2>(t, cloud.g.data(), i, L[i]);
+    const Vec<2> sj = gpd::surface_vector<2>(t, cloud.g.data(), j, L[j]);
+    const double ci = 1.0 - 0.5 * si.dot(Xij), cj = 1.0 + 0.5 * sj.dot(Xij);
+    const double mi = 2.0, mj = 3.0, dt = 1e-3;
+    const Vec<2> F(0.3, -0.7);
+    std::vector<double> v2 = v;
+    for (int d = 0; d < 2; ++d) {
+      v2[3 * j + d] += dt * F[d] / mj;
+      v2[3 * i + d] -= dt * F[d] / mi;
+    }
+    const Vec<2> change = rate(v2, i, j) - rate(v, i, j);
+    const Vec<2> predicted = dt * (ci / mi + cj / mj) * F;
+    EXPECT_LT((change - predicted).norm(), 1e-12 * predicted.norm()) << "pair " << i << "-" << j;
+    EXPECT_GT(ci, 1.0);
+    EXPECT_GT(cj, 1.0);
+    std::printf("[ FACE ] X_ij (%g, %g): c_i %.3f, c_j %.3f\n", Xij[0], Xij[1], ci, cj);
+  }
 }

@@ -142,6 +142,25 @@ inline FaceGeometry<D> face_geometry(const Mat<D> &Fbar, const Mat<D> &Fbar_dot,
   return g;
 }
 
+// How strongly the jump of a face pair responds to a pair force (on j, minus it on i): the
+// force moves the two particles and with them the deformation gradients of their sides,
+// dF_i = -dv_i (x) s_i with the surface vector s_i = L_i sum_k g_ik of the particle's support,
+// so the jump rate changes by dt F (c_i / m_i + c_j / m_j) with
+//   c_i = 1 - w_i s_i.X_ij,   c_j = 1 + w_j s_j.X_ij                                (eq. 30c)
+// (w: the weight of the side in Fbar, 1/2, 1 or 0 for a fragment). The balance of two forces
+// then uses the mass m = 1 / (c_i / m_i + c_j / m_j): with the plain reduced mass the contact
+// over-corrects the approach of two surface particles by 40-80 % and ratchets the faces open.
+// A particle of prescribed motion (infinite mass) drops out; c is kept >= 1/4.
+inline double face_contact_mass(double m_i, double m_j, double c_i, double c_j, bool prescribed_i, bool prescribed_j,
+                                double contacts_i, double contacts_j)
+{
+  c_i = std::max(c_i, 0.25);
+  c_j = std::max(c_j, 0.25);
+  const double inv = (prescribed_i ? 0.0 : c_i / m_i) + (prescribed_j ? 0.0 : c_j / m_j);
+  const double share = prescribed_i ? contacts_j : prescribed_j ? contacts_i : std::max(contacts_i, contacts_j);
+  return (1.0 / inv) / std::max(share, 1.0);
+}
+
 // A face pair is in contact while its gap is closed (within the touch band of its reference
 // length r0) and its slip has not carried the two particles past each other (slip < r0).
 template <int D> inline bool face_in_contact(const FaceGeometry<D> &g, double r0)

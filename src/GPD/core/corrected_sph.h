@@ -132,6 +132,17 @@ template <int D> inline Mat<D> particle_deformation_gradient(const BondTable &t,
   return deformation_gradient<D>(G, L);
 }
 
+// Surface vector s_i = L_i sum_j g_ij over the active bonds: zero for a complete symmetric
+// support, pointing into the body at a surface (how F_i responds to moving particle i alone,
+// dF_i = -dx_i (x) s_i).
+template <int D> inline Vec<D> surface_vector(const BondTable &t, const double *g, int i, const Mat<D> &L)
+{
+  Vec<D> s = Vec<D>::Zero();
+  for (int k = 0; k < t.bonds(i); k++)
+    if (t.active(i, k)) s += bond_g<D>(g, t.slot(i, k));
+  return L * s;
+}
+
 // Hourglass sums of particle i (eqs. 12-13) over its active bonds whose partner is not a
 // fragment: Q = sum k e (x) X (P_hg,i = -Q / (2 V_i)), the direct bond forces k e and the
 // particle's share of the energy (each bond is seen from both ends). k: one value per slot.
