@@ -10,8 +10,9 @@ with tau_c fitted once (least squares over the cases where the flaw can slide).
 
     .venv/bin/python bench/closed_flaw/run.py [--jobs 2]
 
-Runs examples/frictional_flaw/in.frictional_flaw; writes results.json, results.md and
-doc/figures/closed_flaw_initiation.png.
+Runs examples/frictional_flaw/in.frictional_flaw in examples/frictional_flaw/run/ (git ignores
+it; the committed log.frictional_flaw there is the flagship's reference); writes results.json,
+results.md and doc/figures/closed_flaw_initiation.png.
 """
 
 import argparse
@@ -28,7 +29,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 REPO = HERE.parents[1]
 LMP = pathlib.Path(sys.executable).parent / "lmp"
 FIG = REPO / "doc" / "figures"
-EX = REPO / "examples" / "frictional_flaw"
+EX = REPO / "examples" / "frictional_flaw" / "run"     # the run folder of the example
 sys.path.insert(0, str(REPO / "python"))
 from lammps_gpd.dump import read_dump  # noqa: E402
 
@@ -41,7 +42,8 @@ BETAS = (30.0, 45.0, 60.0)
 
 def run_case(beta, mu):
     tag = f"cf_b{beta:g}_mu{mu:g}"
-    cmd = [str(LMP), "-in", "in.frictional_flaw", "-log", f"log.{tag}", "-screen", "none",
+    EX.mkdir(parents=True, exist_ok=True)
+    cmd = [str(LMP), "-in", "../in.frictional_flaw", "-log", f"log.{tag}", "-screen", "none",
            "-var", "tag", tag, "-var", "beta", str(beta), "-var", "mu", str(mu),
            "-var", "strain_end", "0.0030", "-var", "dumpevery", "100"]
     subprocess.run(cmd, cwd=EX, check=True)
@@ -66,7 +68,7 @@ def wing_initiation(dump, beta, r_lo=1.5e-3, r_hi=4e-3):
     have such a crack. Returns (initiation step, angle in degrees)."""
     snaps = read_dump(dump)
     c0 = snaps[0][2]
-    d0 = c0["f_dmg"]
+    d0 = c0["damage"]
     xc = 0.5 * (c0["x"].min() + c0["x"].max()) + 0.25 * DX
     yc = 0.5 * (c0["y"].min() + c0["y"].max()) + 0.25 * DX
     b = math.radians(beta)
@@ -76,7 +78,7 @@ def wing_initiation(dump, beta, r_lo=1.5e-3, r_hi=4e-3):
     def new_damage(c, sgn, r_min, r_max):
         p = np.c_[c["x"], c["y"]] - tips[0 if sgn > 0 else 1]
         r = np.hypot(p[:, 0], p[:, 1])
-        inc = c["f_dmg"] - d0
+        inc = c["damage"] - d0
         sel = (inc > 1e-12) & (r > r_min) & (r < r_max) & (p @ (sgn * u) > -0.5 * r_lo)
         return p[sel], inc[sel]
 

@@ -8,7 +8,8 @@ Runs examples/notched_bar/in.notched_bar: a 20 x 40 mm bar with a notch to mid-w
 apart quasi-statically until it is in two pieces. The dissipated energy is the work of the
 grips minus the energy left in the bar (pe + ke), over the ligament area (10 mm x 1 m), taken
 as the mean over the last quarter of the run (after separation; the spread is reported).
-Writes results.md and results.json here and doc/figures/fracture_energy.png.
+Runs in examples/notched_bar/run/ (git ignores it; the committed log.nb_dx0.5 next to the input
+is the reference). Writes results.md and results.json here and doc/figures/fracture_energy.png.
 """
 
 import argparse
@@ -23,7 +24,7 @@ import numpy as np
 HERE = pathlib.Path(__file__).resolve().parent
 REPO = HERE.parents[1]
 LMP = pathlib.Path(sys.executable).parent / "lmp"
-EX = REPO / "examples" / "notched_bar"
+EX = REPO / "examples" / "notched_bar" / "run"     # the run folder of the example
 G_F = 30.4
 LIGAMENT = 0.01 * 1.0     # m^2: half the 20 mm width, 1 m thickness
 
@@ -37,7 +38,8 @@ def dissipated(h, dt):
 def run(dx):
     tag = f"nb_dx{dx * 1e3:g}"
     nsteps = int(round(24000 * 5e-4 / dx))
-    subprocess.run([str(LMP), "-in", "in.notched_bar", "-log", f"log.{tag}", "-screen", "none", "-var", "tag", tag,
+    EX.mkdir(parents=True, exist_ok=True)
+    subprocess.run([str(LMP), "-in", "../in.notched_bar", "-log", f"log.{tag}", "-screen", "none", "-var", "tag", tag,
                     "-var", "dx", str(dx), "-var", "nsteps", str(nsteps)], cwd=EX, check=True)
     h = np.loadtxt(EX / f"{tag}.txt")
     g = dissipated(h, 3e-5 * dx)

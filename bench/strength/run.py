@@ -6,7 +6,9 @@ s 1, a 0.5, tension cut-off at the tip s sigma_c / m_b = 6.25 MPa).
     .venv/bin/python bench/strength/run.py [--only NAME ...] [--jobs 2]
 
 Runs the examples' inputs (examples/compression, examples/triaxial, examples/brazilian) with
-the bundled lmp, writes results.json and results.md here and the figures in doc/figures.
+the bundled lmp in each example's run folder (examples/<case>/run/, which git ignores; the
+committed logs next to the inputs are the references), writes results.json and results.md
+here and the figures in doc/figures.
 """
 
 import argparse
@@ -33,9 +35,16 @@ def hb_sigma1(s3):
     return s3 + SIGMA_C * (M_B * s3 / SIGMA_C + S) ** A
 
 
+def rundir(example):
+    """The run folder of an example (examples/<case>/run/)."""
+    d = REPO / "examples" / example / "run"
+    d.mkdir(parents=True, exist_ok=True)
+    return d
+
+
 def run(example, tag, **var):
-    cwd = REPO / "examples" / example
-    cmd = [str(LMP), "-in", f"in.{example}", "-log", f"log.{tag}", "-screen", "none", "-var", "tag", tag]
+    cwd = rundir(example)
+    cmd = [str(LMP), "-in", f"../in.{example}", "-log", f"log.{tag}", "-screen", "none", "-var", "tag", tag]
     for k, v in var.items():
         cmd += ["-var", k, str(v)]
     subprocess.run(cmd, cwd=cwd, check=True)
@@ -113,10 +122,10 @@ def brazilian():
             p, _ = peak(h)
             out[tag] = dict(dx=v["dx"], peak=p, ratio_sigma_t=p / (S * SIGMA_C / M_B),
                             hb_centre=SIGMA_C * (math.sqrt(M_B ** 2 + 64 * S) - M_B) / 32,
-                            first=first_damage(REPO / "examples" / "brazilian" / f"{tag}.dump", v["dx"]),
+                            first=first_damage(rundir("brazilian") / f"{tag}.dump", v["dx"]),
                             curve=h[:, 1:3].tolist())
             out[tag]["ratio_hb"] = p / out[tag]["hb_centre"]
-            plot_damage(REPO / "examples" / "brazilian" / f"{tag}.dump", FIG / f"{tag}.png",
+            plot_damage(rundir("brazilian") / f"{tag}.dump", FIG / f"{tag}.png",
                         f"Brazilian disc, dx {v['dx'] * 1e3:g} mm: damage after the peak", frame=-1)
     return out
 
@@ -130,7 +139,7 @@ def first_damage(dump, dx):
     xc, yc = c0["x"].mean(), c0["y"].mean()
     R = 0.5 * (c0["x"].max() - c0["x"].min() + dx)
     for step, _, c in snaps:
-        d = c["f_dmg"] > 0
+        d = c["damage"] > 0
         if d.any():
             r = np.hypot(c["x"][d] - xc, c["y"][d] - yc) / R
             return dict(step=int(step), n=int(d.sum()), r_min=float(r.min()), r_mean=float(r.mean()),
@@ -163,9 +172,9 @@ def flawed_2d():
             # the last snapshot before the peak: wing cracks (and coalescence) before the collapse
             kpk = int(np.argmax(h[:, 2]))
             snaps = __import__("lammps_gpd.dump", fromlist=["read_dump"]).read_dump(
-                REPO / "examples" / "compression" / f"{tag}.dump")
+                rundir("compression") / f"{tag}.dump")
             frame = max(k for k, sn in enumerate(snaps) if sn[0] <= h[kpk, 0])
-            plot_damage(REPO / "examples" / "compression" / f"{tag}.dump", FIG / f"{tag}.png",
+            plot_damage(rundir("compression") / f"{tag}.dump", FIG / f"{tag}.png",
                         f"{'one flaw' if tag == 'flaw_one' else 'two stepped flaws'}: damage at step "
                         f"{int(snaps[frame][0])}, before the peak", frame=frame, flaws=f)
             out[tag]["plotted_step"] = int(snaps[frame][0])
@@ -182,7 +191,7 @@ def plot_damage(dump, png, title, frame=-1, flaws=None):
     w = c["x"].max() - c["x"].min()
     h = c["y"].max() - c["y"].min()
     fig, ax = plt.subplots(figsize=(4.4 * max(w / h, 0.5) + 1.6, 4.4))
-    sc = ax.scatter(c["x"] * 1e3, c["y"] * 1e3, c=c["f_dmg"], s=2.0, cmap="inferno_r", vmin=0.0, vmax=0.6,
+    sc = ax.scatter(c["x"] * 1e3, c["y"] * 1e3, c=c["damage"], s=2.0, cmap="inferno_r", vmin=0.0, vmax=0.6,
                     marker="s", linewidths=0)
     if flaws:
         v = [float(t) for t in flaws.replace("flaw", " ").split()]

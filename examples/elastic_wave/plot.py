@@ -1,5 +1,10 @@
 """Plot the simulated P-wave pulse against the analytical u(x - c_p t) and report the
-measured wave speed. Reads dump.profile and log.elastic_wave written by in.elastic_wave."""
+measured wave speed. Reads dump.profile (columns id x y ux_m) and log.elastic_wave (thermo
+columns Step time_s pe_J ke_J etotal_J) written by in.elastic_wave in the current directory,
+and writes elastic_wave.png there:
+
+    bash tools/run_example.sh elastic_wave      # runs it in examples/elastic_wave/run/
+"""
 
 import numpy as np
 import matplotlib
@@ -21,7 +26,7 @@ cp = np.sqrt((lam + 2 * mu) / rho)
 snaps = read_dump("dump.profile")
 step0, box, first = snaps[0]
 L = box[0][1] - box[0][0]
-X = first["x"] - first["c_dsp[1]"]            # reference positions
+X = first["x"] - first["ux_m"]            # reference positions
 x0 = box[0][0] + 0.25 * L
 
 
@@ -32,11 +37,11 @@ def analytical(X, t, c):
 
 
 def column_mean(snap):
-    X = snap["x"] - snap["c_dsp[1]"]
+    X = snap["x"] - snap["ux_m"]
     cols = np.round((X - X.min()) / dx).astype(int)
     n = cols.max() + 1
     xs = np.bincount(cols, weights=X, minlength=n) / np.bincount(cols, minlength=n)
-    us = np.bincount(cols, weights=snap["c_dsp[1]"], minlength=n) / np.bincount(cols, minlength=n)
+    us = np.bincount(cols, weights=snap["ux_m"], minlength=n) / np.bincount(cols, minlength=n)
     return xs, us
 
 
@@ -74,8 +79,8 @@ ax1.set_title(f"P-wave in a periodic granite bar: c_p = {cp:.1f} m/s, measured {
 ax1.legend(fontsize=8, loc="upper right")
 
 thermo = read_thermo("log.elastic_wave", run=-1)
-e0 = thermo["TotEng"][0]
-ax2.plot(thermo["Time"] * 1e6, (thermo["TotEng"] - e0) / thermo["PotEng"].max(), "k-")
+e0 = thermo["etotal_J"][0]
+ax2.plot(thermo["time_s"] * 1e6, (thermo["etotal_J"] - e0) / thermo["pe_J"].max(), "k-")
 ax2.set_xlabel("t (µs)")
 ax2.set_ylabel("(E_tot - E_tot(0)) / max pe")
 ax2.set_title("energy conservation (no viscosity)", fontsize=10)

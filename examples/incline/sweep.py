@@ -1,6 +1,10 @@
 """Sweep the slope angle and mu_k of examples/incline against the rigid block.
 
-    python sweep.py [--jobs 2]     # 30 runs of in.incline, ~1 min on 2 cores; writes incline.png, sweep.txt
+    .venv/bin/python examples/incline/sweep.py [--jobs 2]   # 30 runs of in.incline, ~1.3 min on 2 cores
+
+Everything goes to examples/incline/run/ (git ignores it): the runs in run/sweep/, the table
+run/sweep.txt and the figure run/incline.png (the committed incline.png next to this file and
+doc/figures/incline.png are the references; copy the new figure there by hand to update them).
 
 For each mu_k (mu_s = mu_k + 0.1) the displacement after 2 ms at angles from 10 to 40 deg,
 without velocity weakening against x = g (sin - mu_k cos) t^2 / 2 for tan(theta) > mu_s and 0
@@ -19,6 +23,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 HERE = pathlib.Path(__file__).resolve().parent
+RUN = HERE / "run"
 BIN = pathlib.Path(sys.executable).parent
 G = 9.81
 MU_K = (0.2, 0.3, 0.4)
@@ -56,8 +61,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     args = ap.parse_args()
-    outdir = HERE / "sweep"
-    outdir.mkdir(exist_ok=True)
+    outdir = RUN / "sweep"
+    outdir.mkdir(parents=True, exist_ok=True)
     cases = [(t, m, vc) for vc in VC for m in MU_K for t in THETA]
     with ThreadPoolExecutor(args.jobs) as pool:
         runs = list(pool.map(lambda c: run(*c, outdir), cases))
@@ -70,7 +75,7 @@ def main():
         results.append((theta, mu_k, vc, x, rigid))
         err = f"{x / rigid - 1:+.3%}" if rigid > 0 else f"at rest: drift {abs(x) / BLOCK:.1e} of the block"
         lines.append(f"{theta:g} {mu_k:g} {mu_k + 0.1:g} {vc:g} {x:.6e} {rigid:.6e} {err}")
-    (HERE / "sweep.txt").write_text("\n".join(lines) + "\n")
+    (RUN / "sweep.txt").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
     import matplotlib
@@ -91,8 +96,8 @@ def main():
     axes[0].set_ylabel(f"displacement after {t_end * 1e3:g} ms (µm)")
     axes[0].legend(fontsize=8, title="lines: rigid block; circles: GPD", title_fontsize=8)
     fig.tight_layout()
-    fig.savefig(HERE / "incline.png", dpi=130)
-    print("wrote", HERE / "incline.png")
+    fig.savefig(RUN / "incline.png", dpi=130)
+    print("wrote", RUN / "incline.png")
 
 
 if __name__ == "__main__":

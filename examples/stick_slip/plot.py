@@ -1,6 +1,10 @@
 """Spring force against time for examples/stick_slip, with the rigid-block predictions.
 
-    python plot.py [stick_slip.txt]      # writes stick_slip.png, prints the events
+    python ../plot.py [stick_slip.txt]   # in the run folder: writes stick_slip.png, prints the events
+    bash tools/run_example.sh stick_slip # from the repository root: runs the example, then this
+
+The .txt holds the columns time(s) spring_force(N) block_x(m) sticking slipping after two '#'
+lines (the parameters; the column names); the figure is written next to it.
 
 A rigid block of weight N and mass M pulled through a spring of stiffness k at speed v starts
 to slip at mu_s N and then oscillates about mu_k N (doc/theory.rst §4.3, eq. 29): the spring

@@ -68,7 +68,7 @@ def test_brazilian_disc(tmp_path):
     R = 0.02
     first = None
     for step, _, c in snaps:
-        d = c["f_dmg"] > 0
+        d = c["damage"] > 0
         if d.any():
             first = (step, np.hypot(c["x"][d] - xc, c["y"][d] - yc) / R, np.abs(c["x"][d] - xc) / R)
             break
