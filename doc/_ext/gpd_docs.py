@@ -7,6 +7,9 @@
 * Citations: at the end of reading, every equation and section citation in the repository's
   sources, tests and pages (see gpd_citations.py) must name an equation this build registered
   or a numbered section of doc/theory.rst; each one that does not is a warning.
+* Validation summary: ``.. validation-summary::`` becomes the count of the results (pass,
+  miss, part, open, —) in the table named ``validation-at-a-glance``, so the summary cannot
+  drift from the table; a result cell with another word is a warning.
 * Figures: every ``.png`` named in a page must exist (paths from the repository root, or
   relative to the page for the figure directive), and on the validation page every named
   figure must also be shown (``.. figure::``).
@@ -18,6 +21,8 @@ import os
 import pathlib
 import re
 
+from docutils import nodes
+from docutils.parsers.rst import Directive
 from sphinx.directives.patches import MathDirective
 from sphinx.util import logging
 
@@ -49,6 +54,47 @@ class NumberedMath(MathDirective):
         domain = self.env.domains.math_domain
         domain.equations[label] = (self.env.current_document.docname, number)
         node["number"] = number
+
+
+RESULTS = ("pass", "miss", "part", "open", "\u2014")
+SUMMARY_TABLE = "validation-at-a-glance"
+
+
+class ValidationSummary(Directive):
+    """Placeholder, filled from the table at doctree-read."""
+
+    def run(self):
+        para = nodes.paragraph(classes=["gpd-validation-summary"])
+        return [para]
+
+
+def fill_summary(app, doctree):
+    placeholders = [p for p in doctree.findall(nodes.paragraph) if "gpd-validation-summary" in p["classes"]]
+    if not placeholders:
+        return
+    tables = [t for t in doctree.findall(nodes.table) if SUMMARY_TABLE in t["ids"]]
+    if len(tables) != 1:
+        logger.warning("validation-summary: no table named %s", SUMMARY_TABLE, location=placeholders[0],
+                       type="gpd", subtype="summary")
+        return
+    rows = list(tables[0].findall(nodes.row))
+    header = [e.astext().strip() for e in rows[0].findall(nodes.entry)]
+    col = header.index("result")
+    counts = dict.fromkeys(RESULTS, 0)
+    for row in rows[1:]:
+        cells = [e for e in row.children if isinstance(e, nodes.entry)]
+        word = cells[col].astext().strip()
+        if word not in counts:
+            logger.warning("validation table: result %r is none of %s", word, ", ".join(RESULTS),
+                           location=row, type="gpd", subtype="summary")
+            continue
+        counts[word] += 1
+    n = len(rows) - 1
+    text = (f"At a glance: {n} cases; {counts['pass']} pass, {counts['miss']} miss, "
+            f"{counts['part']} part, {counts['open']} open (not measured yet), "
+            f"{counts[RESULTS[4]]} without a numerical target.")
+    for p in placeholders:
+        p += nodes.strong(text=text)
 
 
 def check_citations(app, env):
@@ -92,6 +138,8 @@ def check_figures(app, docname, source):
 
 def setup(app):
     app.add_directive("math", NumberedMath, override=True)
+    app.add_directive("validation-summary", ValidationSummary)
+    app.connect("doctree-read", fill_summary)
     app.connect("env-check-consistency", check_citations)
     app.connect("source-read", check_figures)
     return {"version": "1", "parallel_read_safe": True, "parallel_write_safe": True,

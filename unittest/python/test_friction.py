@@ -448,7 +448,7 @@ def test_weakening_block_slides_as_the_rigid_block_with_that_law(tmp_path):
 
 
 # ----------------------------------------------------------------------------
-# 3D: a bonded cube on a bonded plate (surface normals of body contacts in 3D, eq. 28)
+# 3D: a bonded cube on a bonded plate (surface normals of body contacts in 3D, eqs. 28a-28c)
 # ----------------------------------------------------------------------------
 
 def incline_3d(theta_deg, steps):
