@@ -3,11 +3,12 @@
 #
 #  * Debian packages: cmake g++ make libeigen3-dev libgtest-dev (+ python3-venv)
 #  * .venv/ at the repo root with pinned lammps[mpi] wheel, scikit-build-core,
-#    numpy, matplotlib, pytest
+#    numpy, matplotlib, pytest, and sphinx (+ its theme) for tools/build_docs.sh
 #  * pip install --no-build-isolation .   (builds and installs gpdplugin.so)
 #  * CMake build of the core GoogleTest suite (and the plugin) in build/
 #
-# Runs from any directory.  Output of pip/cmake goes to build/setup.log.
+# Runs from any directory.  Output of pip/cmake goes to build/setup.log; each step prints
+# what it does, a line every 30 s while it runs, and how long it took.
 # Environment: GPD_PYTHON (python used to create .venv, default python3),
 #              GPD_JOBS (parallel build jobs, default nproc).
 set -euo pipefail
@@ -24,6 +25,10 @@ PY_PINS=(
   "numpy==2.3.5"
   "matplotlib==3.10.8"
   "pytest==8.4.2"
+  "sphinx==9.0.4"
+  "alabaster==1.0.0"
+  "docutils==0.22.4"
+  "pygments==2.21.0"
 )
 DEB_PKGS=(cmake g++ make libeigen3-dev libgtest-dev)
 
@@ -41,16 +46,28 @@ say()  { printf '[setup] %s\n' "$*"; }
 die()  { printf '[setup] ERROR: %s\n' "$*" >&2; exit 1; }
 trap 'rc=$?; printf "[setup] FAILED (line %s, exit %s); log: %s\n" "$LINENO" "$rc" "$LOG" >&2' ERR
 
-# run DESCRIPTION CMD... : log output, show the log tail on failure
+# run DESCRIPTION CMD... : log output, print progress and the time taken, show the log tail
+# on failure
 run() {
   local what="$1"; shift
-  say "$what"
+  local t0=$SECONDS next=30 pid
+  say "$what ..."
   printf '\n===== %s\n$ %s\n' "$what" "$*" >> "$LOG"
-  if ! "$@" >> "$LOG" 2>&1; then
-    printf '[setup] ERROR: %s failed; last lines of %s:\n' "$what" "$LOG" >&2
+  "$@" >> "$LOG" 2>&1 &
+  pid=$!
+  while kill -0 "$pid" 2>/dev/null; do
+    sleep 1
+    if [ $((SECONDS - t0)) -ge "$next" ]; then
+      say "  ... still at it ($((SECONDS - t0)) s; details in build/setup.log)"
+      next=$((next + 30))
+    fi
+  done
+  if ! wait "$pid"; then
+    printf '[setup] ERROR: %s failed after %s s; last lines of %s:\n' "$what" "$((SECONDS - t0))" "$LOG" >&2
     tail -n 40 "$LOG" >&2
     exit 1
   fi
+  say "  done in $((SECONDS - t0)) s"
 }
 
 # ---- Debian packages -------------------------------------------------------
@@ -109,12 +126,12 @@ EOF
 if pins_ok; then
   say "pinned Python packages present"
 else
-  run "pip install pinned packages (lammps wheel, scikit-build-core, numpy, matplotlib, pytest)" \
+  run "pip install pinned packages (lammps wheel, mpich, scikit-build-core, numpy, matplotlib, pytest, sphinx); about 1-2 min on a fresh machine" \
     "$VPY" -m pip install --quiet "${PY_PINS[@]}"
 fi
 
 # ---- plugin via pip (incremental build dir build/wheel) --------------------
-run "pip install --no-build-isolation . (build gpdplugin.so)" \
+run "pip install --no-build-isolation . (compile gpdplugin.so; about 1 min the first time)" \
   "$VPY" -m pip install --no-build-isolation --no-deps --quiet \
     --config-settings=build-dir=build/wheel "$ROOT"
 PLUGIN_DIR="$("$VPY" -c 'import lammps_gpd; print(lammps_gpd.plugin_dir())' 2>>"$LOG")" \
@@ -126,7 +143,8 @@ say "plugin installed: $PLUGIN_DIR/gpdplugin.so"
 run "cmake configure build/" \
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release \
     -DGPD_BUILD_PLUGIN=ON -DGPD_BUILD_TESTS=ON -DPython3_EXECUTABLE="$VPY"
-run "cmake build build/ (-j$JOBS)" cmake --build "$BUILD" -j "$JOBS"
+run "cmake build build/ (-j$JOBS: core library, GoogleTest suite, plugin; about 1 min the first time)" \
+  cmake --build "$BUILD" -j "$JOBS"
 
 trap - ERR
-say "done in $((SECONDS - T0)) s"
+say "done in $((SECONDS - T0)) s (venv .venv, build build/, log build/setup.log)"

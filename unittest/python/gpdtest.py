@@ -8,6 +8,11 @@ starts with ``plugin load $GPD_PLUGIN`` (CI never sets it).  Do not combine
 GPD_PLUGIN with an installed lammps_gpd: LAMMPS then keeps the auto-loaded plugin
 and ignores the explicit load.
 
+Timeouts: every wall-clock limit of a child process (``run_lmp`` and the ``subprocess.run``
+calls of the tests) goes through ``scaled_timeout``, which multiplies it by the environment
+variable GPD_TIMEOUT_FACTOR (default 1).  On a slow or busy machine run e.g.
+``GPD_TIMEOUT_FACTOR=3 bash tools/run_tests.sh``.
+
 Scenes are built in SI units on a square (2D) or simple cubic (3D) lattice of
 spacing ``dx``; particle mass is ``rho * dx**dim`` so that the particle volume
 m/rho is dx^2 (2D, per unit thickness) or dx^3 (3D).
@@ -26,6 +31,26 @@ REPO = pathlib.Path(__file__).resolve().parents[2]
 ROCK_FILE = REPO / "potentials" / "rock.gpd"   # the shipped material library
 BIN = pathlib.Path(sys.executable).parent         # lmp, mpirun of this Python's venv
 GPD_PLUGIN = os.environ.get("GPD_PLUGIN") or None
+
+TIMEOUT_FACTOR_VARIABLE = "GPD_TIMEOUT_FACTOR"
+
+
+def timeout_factor():
+    """The factor GPD_TIMEOUT_FACTOR (> 0, default 1) applied to every wall-clock timeout."""
+    text = os.environ.get(TIMEOUT_FACTOR_VARIABLE, "").strip() or "1"
+    try:
+        factor = float(text)
+    except ValueError:
+        raise ValueError(f"{TIMEOUT_FACTOR_VARIABLE}={text!r} is not a number") from None
+    if not factor > 0.0:
+        raise ValueError(f"{TIMEOUT_FACTOR_VARIABLE}={text!r} must be positive")
+    return factor
+
+
+def scaled_timeout(seconds):
+    """A wall-clock limit of `seconds` on an idle 2-core machine, times GPD_TIMEOUT_FACTOR."""
+    return None if seconds is None else seconds * timeout_factor()
+
 
 DATE_LINE = "# DATE: 2026-12-13 UNITS: {units} CONTRIBUTOR: test"
 
@@ -94,14 +119,15 @@ def subprocess_env():
 
 def run_lmp(input_file, cwd, nprocs=1, timeout=300, variables=None):
     """Run ``lmp -in input_file`` (or ``mpirun -np N lmp ...``) in cwd, with ``-var name value``
-    for each item of ``variables``; return the result."""
+    for each item of ``variables``; return the result.  `timeout` (s) is scaled by
+    GPD_TIMEOUT_FACTOR (scaled_timeout)."""
     cmd = [str(BIN / "lmp"), "-in", str(input_file), "-log", "log.lammps", "-nocite"]
     for name, value in (variables or {}).items():
         cmd += ["-var", name, str(value)]
     if nprocs > 1:
         cmd = [str(BIN / "mpirun"), "-np", str(nprocs)] + cmd
     return subprocess.run(cmd, cwd=str(cwd), env=subprocess_env(), capture_output=True,
-                          text=True, timeout=timeout)
+                          text=True, timeout=scaled_timeout(timeout))
 
 
 # ----------------------------------------------------------------------------

@@ -81,7 +81,7 @@ def test_python_module(tmp_path):
         lmp.close()
         """)
     res = subprocess.run([sys.executable, "-c", script], cwd=str(tmp_path), capture_output=True,
-                         text=True, env=gpdtest.subprocess_env(), timeout=120)
+                         text=True, env=gpdtest.subprocess_env(), timeout=gpdtest.scaled_timeout(120))
     assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
     log = gpdtest.log_text(tmp_path / "log.lammps")
     check_output(res.stdout + res.stderr, log)

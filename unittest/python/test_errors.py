@@ -266,7 +266,7 @@ def test_extract_compute_before_any_run(tmp_path):
         lmp.close()
         """)
     res = subprocess.run([sys.executable, "-c", script], cwd=str(tmp_path), capture_output=True,
-                         text=True, env=gpdtest.subprocess_env(), timeout=120)
+                         text=True, env=gpdtest.subprocess_env(), timeout=gpdtest.scaled_timeout(120))
     assert res.returncode == 0, (f"child died with return code {res.returncode} "
                                  f"(segfault = -11)\n{res.stdout[-1500:]}\n{res.stderr[-1500:]}")
     assert "RAISED:" in res.stdout and "no GPD state yet" in res.stdout, res.stdout
