@@ -29,11 +29,12 @@ pygments_style = "sphinx"
 html_theme = "alabaster"
 html_theme_options = {
     "description": "General Particle Dynamics for rock fracture with kinetic friction, a LAMMPS plugin",
-    "page_width": "1100px",
+    "page_width": "1320px",
     "sidebar_width": "230px",
     "fixed_sidebar": True,
 }
 html_title = "GPD for LAMMPS"
-html_static_path = []
+html_static_path = ["_static"]
+html_css_files = ["gpd.css"]      # tables: smaller type, wrapped commands
 html_show_sourcelink = False
 html_last_updated_fmt = None

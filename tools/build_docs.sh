@@ -17,6 +17,6 @@ fi
 
 echo "[docs] sphinx $("$VPY" -c 'import sphinx; print(sphinx.__version__)'): doc/ -> $OUT"
 T0=$SECONDS
-"$VPY" -m sphinx -b html -W --keep-going -n -q -j 1 \
+"$VPY" -m sphinx -b html -E -W --keep-going -n -q -j 1 \
   -d "$(dirname "$OUT")/doctrees" "$ROOT/doc" "$OUT"
 echo "[docs] done in $((SECONDS - T0)) s, no warnings: $OUT/index.html"

@@ -89,6 +89,7 @@ def fill_summary(app, doctree):
                            location=row, type="gpd", subtype="summary")
             continue
         counts[word] += 1
+        cells[col]["classes"].append("gpd-result-" + ("none" if word == RESULTS[4] else word))
     n = len(rows) - 1
     text = (f"At a glance: {n} cases; {counts['pass']} pass, {counts['miss']} miss, "
             f"{counts['part']} part, {counts['open']} open (not measured yet), "

@@ -115,7 +115,7 @@ def test_damped_block_slides_as_the_rigid_block(make_lmp):
 
 def test_energy_balance_of_the_sliding_block(make_lmp):
     """Work of gravity on the block = change of kinetic + elastic energy + frictional work
-    (no damping in this run), the balance DESIGN asks to close within 1 %."""
+    (no damping in this run), a balance that must close within 1 % (doc/validation.rst)."""
     lmp = make_lmp()
     text = incline(30.0, steps=0).replace("thermo_style custom step c_xc[1] c_xc[2] f_fr[1]",
                                           "thermo_style custom step c_xc[1] c_xc[2] f_fr[1] ke pe")
