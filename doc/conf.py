@@ -29,7 +29,7 @@ pygments_style = "sphinx"
 html_theme = "alabaster"
 html_theme_options = {
     "description": "General Particle Dynamics for rock fracture with kinetic friction, a LAMMPS plugin",
-    "page_width": "1320px",
+    "page_width": "1180px",
     "sidebar_width": "230px",
     "fixed_sidebar": True,
 }
