@@ -17,8 +17,8 @@ vertical oscillation) and is held for 3000 more (`settle` 9000 in all): applied 
 input's default, ramp 0, settle 3000) it rings between 1 and 16 MPa with a period of about
 3000 steps that decays over some 10^5 steps, and at vs 0.5-1 m/s the shear stress measured at
 the lower grip then oscillates with it (tau/sigma_n 0.33 instead of 0.5 at theta 30, vs 0.5).
-Quasi-static check (part of the sweep): theta 0/30/45 with mu 0.5 again at vs / 2 (the same
-slide): tau/sigma_n must change by less than 0.5 %.
+Quasi-static check (part of the sweep): theta 0/30/45 with mu 0.5, and theta 30/45 with
+mu 0.7, again at vs / 2 (the same slide): tau/sigma_n must change by less than 0.5 %.
 Lattice offset check (part of the sweep): at theta 0 and 45 deg a row of particles lies
 exactly on the plane y = 0 (fix gpd/damage puts a particle on a flaw on the side of its
 normal); theta 0 and 45 with mu 0.5 are run again with the lattice origin moved by
@@ -83,18 +83,19 @@ def wait_plugin_stable(quiet=30.0):
 
 def launch(cmd, cwd, tag, attempts=3):
     """Run cmd; on failure (e.g. the plugin .so replaced under the run) keep the log as
-    log.<tag>.fail<k>, wait for a stable plugin and retry.  Returns (ok, rusage)."""
+    log.<tag>.fail<k>, wait for a stable plugin and retry.  Returns (ok, rusage, plugin id at the start of the last attempt)."""
     for attempt in range(1, attempts + 1):
         wait_plugin_stable()
+        plug = plugin_id()
         p = subprocess.Popen(cmd, cwd=cwd, env=dict(os.environ, OMP_NUM_THREADS="1"))
         _, status, ru = os.wait4(p.pid, 0)
         if os.waitstatus_to_exitcode(status) == 0:
-            return True, ru
+            return True, ru, plug
         log = pathlib.Path(cwd) / f"log.{tag}"
         if log.exists():
             log.rename(pathlib.Path(cwd) / f"log.{tag}.fail{attempt}")
         print(f"  {tag}: failed (attempt {attempt})", flush=True)
-    return False, ru
+    return False, ru, plug
 
 
 def git_head():
@@ -121,8 +122,7 @@ def run_case(theta, mu, vs=VS, slide=SLIDE, shift=SHIFT, dx=1e-3):
                      ramp=round(RAMP * scale), settle=round(SETTLE * scale)).items():
         cmd += ["-var", k, repr(v) if isinstance(v, float) else str(v)]
     t0 = time.time()
-    plug = plugin_id()
-    ok, ru = launch(cmd, WORK, tag)
+    ok, ru, plug = launch(cmd, WORK, tag)
     if not ok:
         return dict(failed=tag)
     h = np.loadtxt(WORK / f"{tag}.txt")
@@ -191,6 +191,7 @@ def main():
         else:
             jobs = [dict(theta=t, mu=m) for t in THETAS for m in MUS]
             jobs += [dict(theta=t, mu=0.5, vs=0.5 * VS) for t in THETAS]           # quasi-static check
+            jobs += [dict(theta=t, mu=0.7, vs=0.5 * VS) for t in (30.0, 45.0)]
             jobs += [dict(theta=t, mu=0.5, shift=0.25) for t in (0.0, 45.0)]       # no particle on the plane
         with ThreadPoolExecutor(args.jobs) as ex:
             out = list(ex.map(lambda j: run_case(**j), jobs))
@@ -204,6 +205,7 @@ def main():
               f"{cpu:.0f} s CPU summed over {len(out)} runs (load average {os.getloadavg()[0]:.1f})")
         meta = dict(failed=failed, git=git_head(), plugins=sorted({p for r in out for p in r["plugin"]}), wall_s=wall, cpu_s=cpu, load=os.getloadavg()[0],
                     date=time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()))
+        res = json.loads(f.read_text()) if f.exists() else {}     # again: another invocation may have written
         if args.cases:
             res.setdefault("checks", []).append(dict(meta, cases=out))
         else:
@@ -246,12 +248,13 @@ def report(res):
         lines += [f"* {n} of {len(sw['cases'])} cases pass", ""]
         base = {(r["theta"], r["mu"]): r for r in sw["cases"]}
         if sw.get("quasi_static"):
-            lines += ["Quasi-static check (mu 0.5, vs halved, same slide):", "",
-                      "| theta | tau/sigma_n at vs | at vs/2 | change | W ratio at vs/2 |", "|---|---|---|---|---|"]
+            lines += ["Quasi-static check (vs halved, same slide):", "",
+                      "| theta | mu | tau/sigma_n at vs | at vs/2 | change | W ratio at vs | at vs/2 |",
+                      "|---|---|---|---|---|---|---|"]
             for r in sw["quasi_static"]:
                 b = base[(r["theta"], r["mu"])]
-                lines.append(f"| {r['theta']:g} | {b['tau_sn']:.5f} | {r['tau_sn']:.5f} | "
-                             f"{(r['tau_sn'] / b['tau_sn'] - 1) * 100:+.3f} % | {r['w_ratio']:.5f} |")
+                lines.append(f"| {r['theta']:g} | {r['mu']:g} | {b['tau_sn']:.5f} | {r['tau_sn']:.5f} | "
+                             f"{(r['tau_sn'] / b['tau_sn'] - 1) * 100:+.3f} % | {b['w_ratio']:.5f} | {r['w_ratio']:.5f} |")
             lines.append("")
         if sw.get("shift0"):
             lines += ["Lattice offset (shift 0.25: no particle on the plane; the sweep has a row on it at theta 0 and 45):", "",
@@ -288,7 +291,7 @@ def figure(sw):
             if r["mu"] != mu:
                 continue
             c = np.array(r["curve"])
-            ax.plot(c[:, 0] * 1e3, c[:, 1], styles[r["theta"]], color=f"C{k}", lw=1,
+            ax.plot(c[:, 0] * 1e3, c[:, 1], styles[r["theta"]], color=f"C{k}", lw=0.7,
                     label=f"theta {r['theta']:g}" if k == 2 else None)
     for k, mu in enumerate(MUS):
         ax.plot([], [], color=f"C{k}", lw=3, alpha=0.4, label=f"mu = {mu:g}")

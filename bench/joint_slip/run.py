@@ -105,18 +105,19 @@ def wait_plugin_stable(quiet=30.0):
 
 def launch(cmd, cwd, tag, attempts=3):
     """Run cmd; on failure (e.g. the plugin .so replaced under the run) keep the log as
-    log.<tag>.fail<k>, wait for a stable plugin and retry.  Returns (ok, rusage)."""
+    log.<tag>.fail<k>, wait for a stable plugin and retry.  Returns (ok, rusage, plugin id at the start of the last attempt)."""
     for attempt in range(1, attempts + 1):
         wait_plugin_stable()
+        plug = plugin_id()
         p = subprocess.Popen(cmd, cwd=cwd, env=dict(os.environ, OMP_NUM_THREADS="1"))
         _, status, ru = os.wait4(p.pid, 0)
         if os.waitstatus_to_exitcode(status) == 0:
-            return True, ru
+            return True, ru, plug
         log = pathlib.Path(cwd) / f"log.{tag}"
         if log.exists():
             log.rename(pathlib.Path(cwd) / f"log.{tag}.fail{attempt}")
         print(f"  {tag}: failed (attempt {attempt})", flush=True)
-    return False, ru
+    return False, ru, plug
 
 
 def git_head():
@@ -176,7 +177,7 @@ def strain_end(dim, beta, mu, height, rate):
     return max(2.5 * j * SIG3 / ep, 0.001)
 
 
-def face_series(dump, dim, beta, dx):
+def face_series(dump, dim, beta, dx, joff):
     """Per snapshot: slip (relative tangential displacement of the particles within 2 dx of
     the joint, side A minus side B), the contact force summed over side A, its tangential /
     normal ratio (= mu while every contact slides), and the atoms with a contact force."""
@@ -193,7 +194,7 @@ def face_series(dump, dim, beta, dx):
     c0 = snaps[0][2]
     X = np.c_[tuple(c0[k] for k in keys)]
     cen = 0.5 * (X.min(0) + X.max(0))
-    cen[-1] += JOFF * dx
+    cen[-1] += joff * dx
     d = (X - cen) @ n
     A, near = d > 0, np.abs(d) < 2 * dx
     out = []
@@ -210,32 +211,31 @@ def face_series(dump, dim, beta, dx):
     return out
 
 
-def run_case(dim, mu, beta, dx, ranks, rate, dump=False):
+def run_case(dim, mu, beta, dx, ranks, rate, dump=False, joff=JOFF):
     width, height = geometry(dim, beta, dx)
     eend = strain_end(dim, beta, mu, height, rate)
-    tag = f"d{dim}_mu{mu:g}_b{beta:g}_dx{dx * 1e3:g}_np{ranks}_r{rate:g}"
+    tag = f"d{dim}_mu{mu:g}_b{beta:g}_dx{dx * 1e3:g}_np{ranks}_r{rate:g}" + (f"_j{joff:g}" if joff != JOFF else "")
     inp = HERE / ("in.joint_slip" if dim == 2 else "in.joint_slip_3d")
     cmd = [] if ranks == 1 else [str(MPIRUN), "-np", str(ranks)]
     cmd += [str(LMP), "-in", str(inp), "-log", f"log.{tag}", "-screen", "none", "-nocite"]
     for k, v in dict(tag=tag, beta=beta, mu=mu, dx=dx, height=height, rate=rate,
-                     strain_end=eend, joff=JOFF * dx).items():
+                     strain_end=eend, joff=joff * dx).items():
         cmd += ["-var", k, repr(v) if isinstance(v, float) else str(v)]
     if dump:
         cmd += ["-var", "dumpevery", str(max(1, round(eend / (rate * 3e-5 * dx)) // 12))]
     t0 = time.time()
-    plug = plugin_id()
-    ok, ru = launch(cmd, WORK, tag)
+    ok, ru, plug = launch(cmd, WORK, tag)
     if not ok:
         return dict(failed=tag)
     wall = time.time() - t0
     h = np.loadtxt(WORK / f"{tag}.txt")
-    out = dict(dim=dim, mu=mu, beta=beta, dx=dx, ranks=ranks, rate=rate, width=width, height=height,
+    out = dict(dim=dim, mu=mu, beta=beta, dx=dx, joff=joff, ranks=ranks, rate=rate, width=width, height=height,
                strain_end=eend, wall_s=wall, cpu_s=ru.ru_utime + ru.ru_stime, tag=tag,
                plugin=sorted({plug, plugin_id()}))
     out.update(measure(h, mu, dim, beta, height, dx))
     out["theory"] = jaeger(beta, mu)
     if dump:
-        out["face"] = face_series(WORK / f"{tag}.dump", dim, beta, dx)
+        out["face"] = face_series(WORK / f"{tag}.dump", dim, beta, dx, joff)
         for q in out["face"]:
             print(f"    {tag} step {q['step']:6d} slip {q['slip_dx']:.3f} dx  face |Ft|/Fn {q['ratio']:.3f}  "
                   f"atoms in contact {q['atoms_in_contact']}")
@@ -315,6 +315,7 @@ def main():
     ap.add_argument("--ranks", type=int, default=1)
     ap.add_argument("--rate", type=float, default=RATE)
     ap.add_argument("--cases", nargs="*", help="mu:beta pairs (a check)")
+    ap.add_argument("--joff", type=float, default=JOFF, help="joint offset from the centre in dx (a check)")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--dump", action="store_true", help="dump 12 snapshots; face traction ratio against slip")
     ap.add_argument("--report-only", action="store_true")
@@ -322,14 +323,14 @@ def main():
     res = load()
     if not args.report_only:
         WORK.mkdir(exist_ok=True)
-        check = bool(args.cases) or args.dump or args.dx != 1e-3 or args.ranks != 1 or args.rate != RATE
+        check = bool(args.cases) or args.dump or args.joff != JOFF or args.dx != 1e-3 or args.ranks != 1 or args.rate != RATE
         cases = ([tuple(float(v) for v in c.split(":")) for c in args.cases] if args.cases
                  else sweep_cases(args.dim))
         jobs = max(1, args.jobs // args.ranks)
         t0 = time.time()
         with ThreadPoolExecutor(jobs) as ex:
             out = list(ex.map(lambda c: run_case(args.dim, c[0], c[1], args.dx, args.ranks, args.rate,
-                                                   args.dump), cases))
+                                                   args.dump, args.joff), cases))
         wall = time.time() - t0
         failed = [r["failed"] for r in out if "failed" in r]
         out = [r for r in out if "failed" not in r]
@@ -341,6 +342,7 @@ def main():
               f"(load average {os.getloadavg()[0]:.1f})")
         meta = dict(failed=failed, git=git_head(), plugins=sorted({p for r in out for p in r["plugin"]}), wall_s=wall, cpu_s=cpu, load=os.getloadavg()[0], date=time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
                     dx=args.dx, ranks=args.ranks, rate=args.rate)
+        res = load()        # again: another invocation may have written checks meanwhile
         if check:
             res.setdefault("checks", []).append(dict(meta, dim=args.dim, cases=out))
         else:

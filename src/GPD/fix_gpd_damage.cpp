@@ -247,9 +247,13 @@ void FixGPDDamage::init()
     // on every plane, so it is lowered to the tip (decisions.rst, "tension cut-off")
     if (strength[t].capped && comm->me == 0)
       utils::logmesg(lmp,
-                     "fix gpd/damage: type {}: sigma_t {:.6g} is above the Hoek-Brown tip s sigma_c / m_b "
-                     "= {:.6g}; the tip is used as the tension cut-off\n",
-                     t, strength[t].sigma_t_given, strength[t].sigma_t);
+                     "fix gpd/damage: type {}: sigma_t {:.6g} is above the Hoek-Brown tip s sigma_c / m_b = {:.6g}, "
+                     "where the envelope ends; bonds break in tension at the tip, {:.1f} % below sigma_t. This "
+                     "matters only where bonds fail in tension (direct tension, Brazilian disc); compressive and "
+                     "shear strengths are unchanged. Give sigma_t <= {:.6g} (fix keyword or material file) to "
+                     "silence this.\n",
+                     t, strength[t].sigma_t_given, strength[t].sigma_t,
+                     100.0 * (1.0 - strength[t].sigma_t / strength[t].sigma_t_given), strength[t].sigma_t);
   }
 
   // the group must contain particles that carry bonds

@@ -127,7 +127,7 @@ FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
   size_peratom_cols = 3;
   peratom_freq = 1;
   restart_global = 1;
-  comm_forward = 4;
+  comm_forward = 12;    // the largest: Fdot (9) and the surface vector (3) of the crack faces
   dynamic_group_allow = 0;
   grow();
 }
