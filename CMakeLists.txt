@@ -142,9 +142,15 @@ if(GPD_BUILD_PLUGIN)
     endif()
   endif()
 
+  # LAMMPS itself builds without the obsolete MPI C++ bindings; so must the plugin, or
+  # Open MPI's libmpi_cxx symbols (e.g. MPI::Datatype::Free) are left undefined in
+  # gpdplugin.so and it fails to load into an lmp that does not link libmpi_cxx.
+  set(MPI_CXX_SKIP_MPICXX ON CACHE BOOL "Do not use the MPI C++ bindings (as LAMMPS)")
   find_package(MPI REQUIRED COMPONENTS CXX)
   find_package(LAMMPS REQUIRED)
   message(STATUS "GPD: LAMMPS ${LAMMPS_VERSION} from ${LAMMPS_DIR}")
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/GPDCheckMPI.cmake)
+  gpd_check_mpi_matches_lammps()
 
   get_target_property(_gpd_lmp_incs LAMMPS::lammps INTERFACE_INCLUDE_DIRECTORIES)
   get_target_property(_gpd_lmp_defs LAMMPS::lammps INTERFACE_COMPILE_DEFINITIONS)
@@ -179,6 +185,24 @@ if(GPD_BUILD_PLUGIN)
     SUFFIX ".so"
     OUTPUT_NAME gpdplugin
     LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
+
+  # Build-time load test: a failed `plugin load` is not fatal in LAMMPS (the run only
+  # stops later at "Unrecognized pair style"), so check right after linking that
+  # gpdplugin.so resolves against this liblammps and MPI (dlopen RTLD_NOW).
+  option(GPD_CHECK_LOAD "Check after the build that gpdplugin.so loads into this LAMMPS" ON)
+  if(GPD_CHECK_LOAD AND NOT CMAKE_CROSSCOMPILING)
+    add_executable(gpd_load_check "${CMAKE_CURRENT_SOURCE_DIR}/cmake/gpd_load_check.cpp")
+    target_link_libraries(gpd_load_check PRIVATE ${CMAKE_DL_LIBS})
+    # liblammps and libmpi as the lmp executable has them (--no-as-needed: nothing in the
+    # checker itself uses their symbols); the build tree RPATH finds both
+    target_link_options(gpd_load_check PRIVATE "LINKER:--no-as-needed")
+    target_link_libraries(gpd_load_check PRIVATE "${GPD_LIBLAMMPS}" ${MPI_CXX_LIBRARIES})
+    add_dependencies(gpdplugin gpd_load_check)
+    add_custom_command(TARGET gpdplugin POST_BUILD
+      COMMAND gpd_load_check "$<TARGET_FILE:gpdplugin>"
+      COMMENT "GPD: checking that gpdplugin.so loads into LAMMPS ${LAMMPS_VERSION}"
+      VERBATIM)
+  endif()
 
   # potentials/ next to gpdplugin.so (the plugin looks there)
   file(GLOB GPD_POTENTIALS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/potentials/*.gpd")
