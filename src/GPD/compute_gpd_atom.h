@@ -2,6 +2,12 @@
    GPD for LAMMPS: General Particle Dynamics for rock fracture (GPL-2.0).
 ------------------------------------------------------------------------- */
 
+#ifdef COMPUTE_CLASS
+// clang-format off
+ComputeStyle(gpd/atom,ComputeGPDAtom);
+// clang-format on
+#else
+
 #ifndef LMP_COMPUTE_GPD_ATOM_H
 #define LMP_COMPUTE_GPD_ATOM_H
 
@@ -35,4 +41,5 @@ class ComputeGPDAtom : public Compute {
 
 }    // namespace LAMMPS_NS
 
+#endif
 #endif

@@ -3,6 +3,12 @@
    Internal fix holding the virtual bonds of pair_style gpd/bond.
 ------------------------------------------------------------------------- */
 
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(GPD_BONDS,FixGPDBonds);
+// clang-format on
+#else
+
 #ifndef LMP_FIX_GPD_BONDS_H
 #define LMP_FIX_GPD_BONDS_H
 
@@ -82,4 +88,5 @@ class FixGPDBonds : public Fix {
 
 }    // namespace LAMMPS_NS
 
+#endif
 #endif

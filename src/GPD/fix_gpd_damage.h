@@ -2,6 +2,12 @@
    GPD for LAMMPS: General Particle Dynamics for rock fracture (GPL-2.0).
 ------------------------------------------------------------------------- */
 
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(gpd/damage,FixGPDDamage);
+// clang-format on
+#else
+
 #ifndef LMP_FIX_GPD_DAMAGE_H
 #define LMP_FIX_GPD_DAMAGE_H
 
@@ -94,4 +100,5 @@ class FixGPDDamage : public Fix {
 
 }    // namespace LAMMPS_NS
 
+#endif
 #endif

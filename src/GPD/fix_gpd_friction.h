@@ -2,6 +2,12 @@
    GPD for LAMMPS: General Particle Dynamics for rock fracture (GPL-2.0).
 ------------------------------------------------------------------------- */
 
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(gpd/friction,FixGPDFriction);
+// clang-format on
+#else
+
 #ifndef LMP_FIX_GPD_FRICTION_H
 #define LMP_FIX_GPD_FRICTION_H
 
@@ -72,4 +78,5 @@ class FixGPDFriction : public Fix {
 
 }    // namespace LAMMPS_NS
 
+#endif
 #endif
