@@ -16,8 +16,10 @@ m/rho is dx^2 (2D, per unit thickness) or dx^3 (3D).
 import math
 import os
 import pathlib
+import shlex
 import subprocess
 import sys
+import weakref
 
 import numpy as np
 import pytest
@@ -26,6 +28,17 @@ REPO = pathlib.Path(__file__).resolve().parents[2]
 ROCK_FILE = REPO / "potentials" / "rock.gpd"   # the shipped material library
 BIN = pathlib.Path(sys.executable).parent         # lmp, mpirun of this Python's venv
 GPD_PLUGIN = os.environ.get("GPD_PLUGIN") or None
+
+# Launchers of the subprocess tests.  Defaults: lmp and mpirun of this Python's venv (the
+# pip wheel set-up).  Another LAMMPS (tools/own_lammps.sh, a cluster build):
+#   GPD_LMP          lmp executable (path, or a name looked up on PATH)
+#   GPD_MPIRUN       mpirun / mpiexec
+#   GPD_MPIRUN_FLAGS extra mpirun flags, split like a shell (replaces the defaults below)
+# With Open MPI the harness adds --oversubscribe (tests run 4 ranks on 2 cores) and, as
+# root, --allow-run-as-root, unless GPD_MPIRUN_FLAGS is set.
+GPD_LMP = os.environ.get("GPD_LMP") or str(BIN / "lmp")
+GPD_MPIRUN = os.environ.get("GPD_MPIRUN") or (
+    str(BIN / "mpirun") if (BIN / "mpirun").exists() else "mpirun")
 
 DATE_LINE = "# DATE: 2026-12-13 UNITS: {units} CONTRIBUTOR: test"
 
@@ -61,6 +74,43 @@ from lammps import lammps  # noqa: E402  (after the MPI preload)
 from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY, LMP_TYPE_VECTOR  # noqa: E402,F401
 
 
+def _full_error_text():
+    """Give the Python module of LAMMPS 4 Feb 2025 the whole error message.
+
+    Its ``lammps._lammps_exception`` reads the last error into a 100-byte buffer, so the
+    exception text stops after 99 characters (later versions read the whole message); the
+    C library keeps it all.  Only that version's property is replaced, by one reading up
+    to 4096 bytes; the tests then match GPD's full messages on any LAMMPS.
+    """
+    import inspect
+
+    prop = getattr(lammps, "_lammps_exception", None)
+    try:
+        src = inspect.getsource(prop.fget)
+    except (AttributeError, OSError, TypeError):
+        return False
+    if "create_string_buffer(100)" not in src:
+        return False
+    from ctypes import create_string_buffer
+    try:
+        from lammps.core import MPIAbortException
+    except ImportError:
+        MPIAbortException = Exception
+
+    def _lammps_exception(self):
+        sb = create_string_buffer(4096)
+        error_type = self.lib.lammps_get_last_error_message(self.lmp, sb, 4096)
+        msg = sb.value.decode(errors="replace").strip()
+        return MPIAbortException(msg) if error_type == 2 else Exception(msg)
+
+    lammps._lammps_exception = property(_lammps_exception)
+    return True
+
+
+ERROR_TEXT_PATCHED = _full_error_text()
+_OPEN = weakref.WeakSet()      # LAMMPS instances made by new_lammps
+
+
 # ----------------------------------------------------------------------------
 # LAMMPS instances and inputs
 # ----------------------------------------------------------------------------
@@ -76,10 +126,20 @@ def new_lammps(log=None):
     if GPD_PLUGIN:
         lmp.command(f"plugin load {GPD_PLUGIN}")
     if not lmp.has_style("pair", "gpd/bond"):
+        others = [x for x in _OPEN if getattr(x, "lmp", None) and x.has_style("pair", "gpd/bond")]
         lmp.close()
+        if others:
+            # LAMMPS 4 Feb 2025 registers a plugin's styles in the first LAMMPS instance
+            # only; a second instance open at the same time gets none (later versions give
+            # them to every instance; 22 Jul 2025 does)
+            pytest.skip("needs LAMMPS newer than 4 Feb 2025 (22 Jul 2025 has it) or GPD "
+                        "compiled into LAMMPS: on this LAMMPS a plugin's styles reach only the "
+                        "first of several LAMMPS instances open at the same time")
         raise RuntimeError("pair style gpd/bond is not loaded: install the package "
                            "(tools/setup.sh, then use .venv/bin/python) or set GPD_PLUGIN "
-                           "to a gpdplugin.so")
+                           "to a gpdplugin.so; with another LAMMPS set LAMMPS_PLUGIN_PATH to "
+                           "the directory of gpdplugin.so (the LAMMPS log says why a load failed)")
+    _OPEN.add(lmp)
     return lmp
 
 
@@ -92,14 +152,45 @@ def subprocess_env():
     return env
 
 
+_MPIRUN_FLAGS = None
+
+
+def mpirun_flags():
+    """Flags given to every mpirun: GPD_MPIRUN_FLAGS, else what this MPI needs here."""
+    global _MPIRUN_FLAGS
+    if _MPIRUN_FLAGS is None:
+        if "GPD_MPIRUN_FLAGS" in os.environ:
+            _MPIRUN_FLAGS = shlex.split(os.environ["GPD_MPIRUN_FLAGS"])
+        else:
+            try:
+                out = subprocess.run([GPD_MPIRUN, "--version"], capture_output=True, text=True,
+                                     timeout=60, env=subprocess_env())
+                text = out.stdout + out.stderr
+            except (OSError, subprocess.SubprocessError):
+                text = ""
+            flags = []
+            if "Open MPI" in text or "OpenRTE" in text or "Open RTE" in text:
+                flags.append("--oversubscribe")
+                if hasattr(os, "geteuid") and os.geteuid() == 0:
+                    flags.append("--allow-run-as-root")
+            _MPIRUN_FLAGS = flags
+    return list(_MPIRUN_FLAGS)
+
+
+def mpirun_command(nprocs):
+    """``[mpirun, flags..., -np, N]`` for the selected MPI launcher."""
+    return [GPD_MPIRUN] + mpirun_flags() + ["-np", str(nprocs)]
+
+
 def run_lmp(input_file, cwd, nprocs=1, timeout=300, variables=None):
     """Run ``lmp -in input_file`` (or ``mpirun -np N lmp ...``) in cwd, with ``-var name value``
-    for each item of ``variables``; return the result."""
-    cmd = [str(BIN / "lmp"), "-in", str(input_file), "-log", "log.lammps", "-nocite"]
+    for each item of ``variables``; return the result.  The launchers are GPD_LMP and
+    GPD_MPIRUN (see the top of this file)."""
+    cmd = [GPD_LMP, "-in", str(input_file), "-log", "log.lammps", "-nocite"]
     for name, value in (variables or {}).items():
         cmd += ["-var", name, str(value)]
     if nprocs > 1:
-        cmd = [str(BIN / "mpirun"), "-np", str(nprocs)] + cmd
+        cmd = mpirun_command(nprocs) + cmd
     return subprocess.run(cmd, cwd=str(cwd), env=subprocess_env(), capture_output=True,
                           text=True, timeout=timeout)
 
