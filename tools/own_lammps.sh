@@ -23,7 +23,9 @@
 #                 src/GPD; only LAMMPS's cmake/CMakeLists.txt is patched (package list).
 #  5. Tests (default --tests all): ctest of the core once, then pytest unittest/python on
 #     each build, with GPD_LMP / GPD_MPIRUN / LD_LIBRARY_PATH / LAMMPS_PLUGIN_PATH set.
-#     --tests subset runs the MPI, restart and physics subset on the in-tree build only
+#     --tests subset runs a subset on the in-tree build only (test_mpi, test_restart,
+#     test_drivers, test_static, test_pwave, test_patch, test_energy and the restart tests
+#     of test_damage and test_friction)
 #     (full suite on the plugin build); --tests none builds only.
 #
 # Environment: GPD_JOBS (build jobs, default nproc), GPD_LAMMPS_CACHE (cache root),
@@ -67,7 +69,7 @@ while [ $# -gt 0 ]; do
     --tests) TESTS="$2"; shift ;;
     --tests=*) TESTS="${1#--tests=}" ;;
     --env) MODE=env; ENV_WHICH="$2"; shift ;;
-    -h|--help) sed -n '2,34p' "$0"; exit 0 ;;
+    -h|--help) sed -n "2,36p" "$0"; exit 0 ;;
     *) echo "own_lammps.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -311,7 +313,10 @@ if [ "$TESTS" = all ]; then
 else
   run_suite "Open MPI in-tree (subset: MPI, restart, physics)" intree \
     unittest/python/test_mpi.py unittest/python/test_restart.py unittest/python/test_drivers.py \
-    unittest/python/test_static.py unittest/python/test_pwave.py unittest/python/test_patch.py
+    unittest/python/test_static.py unittest/python/test_pwave.py unittest/python/test_patch.py \
+    unittest/python/test_energy.py \
+    unittest/python/test_damage.py::test_restart_in_the_middle_of_cracking \
+    unittest/python/test_friction.py::test_restart_during_sliding
 fi
 
 # ---- 6. the MPI test scenes on the wheel and on both Open MPI builds ---------------------
