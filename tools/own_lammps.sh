@@ -267,9 +267,13 @@ if [ ! -f "$INTREE/build/CMakeCache.txt" ]; then
 fi
 T1=$SECONDS
 build_lammps "$ISRC" "$INTREE/build" "$INTREE/prefix" "$INTREE/venv" -D PKG_GPD=on
-# the shipped material files where the package looks (beside liblammps.so, as beside the plugin)
-mkdir -p "$INTREE/prefix/lib/potentials"
-cp "$ROOT"/potentials/*.gpd "$INTREE/prefix/lib/potentials/"
+# the shipped material files where the package looks: beside liblammps.so (as beside the
+# plugin), for lmp in prefix/lib and for the Python module's own copy of liblammps.so
+PYLMP="$("$INTREE/venv/bin/python" -c 'import lammps, os; print(os.path.dirname(lammps.__file__))')"
+for d in "$INTREE/prefix/lib" "$PYLMP"; do
+  mkdir -p "$d/potentials"
+  cp "$ROOT"/potentials/*.gpd "$d/potentials/"
+done
 INTREE_TIME=$((SECONDS - T1))
 LD_LIBRARY_PATH="$INTREE/prefix/lib" "$INTREE/prefix/bin/lmp" -h > "$OUT/intree-lmp-h.txt" 2>&1 || true
 grep -q 'gpd/bond' "$OUT/intree-lmp-h.txt" || die "in-tree lmp -h does not list gpd/bond (see $OUT/intree-lmp-h.txt)"
