@@ -9,10 +9,12 @@
 # Options
 #   GPD_BUILD_PLUGIN  (ON)  build gpdplugin.so; needs find_package(LAMMPS)
 #   GPD_BUILD_TESTS   (ON, OFF under scikit-build) build gpd_core_tests
+#   GPD_CHECK_LOAD    (ON)  after the build, check that gpdplugin.so loads into liblammps
 #
 # LAMMPS is located with find_package(LAMMPS). Give -DLAMMPS_DIR=<dir holding
-# LAMMPSConfig.cmake> for a cluster install (LAMMPS >= 2 Aug 2023 built with
-# PKG_PLUGIN and installed headers); otherwise the CMake package shipped in
+# LAMMPSConfig.cmake> for a cluster install (LAMMPS built with PKG_PLUGIN and
+# BUILD_SHARED_LIBS, installed; tested: 4 Feb 2025 and 22 Jul 2025; with
+# -DMPI_CXX_COMPILER=<the mpicxx LAMMPS used>); otherwise the CMake package shipped in
 # the `lammps` Python module of the selected Python interpreter (pip wheel
 # lammps[mpi]) is used.  The plugin never links liblammps or libmpi: those
 # symbols come from the host process (lmp, mpirun lmp, or Python).
