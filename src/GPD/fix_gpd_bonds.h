@@ -3,6 +3,12 @@
    Internal fix GPD_BONDS: the one owner of the virtual bonds and their state.
 ------------------------------------------------------------------------- */
 
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(GPD_BONDS,FixGPDBonds);
+// clang-format on
+#else
+
 #ifndef LMP_FIX_GPD_BONDS_H
 #define LMP_FIX_GPD_BONDS_H
 
@@ -152,4 +158,5 @@ class FixGPDBonds : public Fix {
 
 }    // namespace LAMMPS_NS
 
+#endif
 #endif
