@@ -23,10 +23,10 @@
 #                 src/GPD; only LAMMPS's cmake/CMakeLists.txt is patched (package list).
 #  5. Tests (default --tests all): ctest of the core once, then pytest unittest/python on
 #     each build, with GPD_LMP / GPD_MPIRUN / LD_LIBRARY_PATH / LAMMPS_PLUGIN_PATH set.
-#     --tests subset runs a subset on the in-tree build only (test_mpi, test_restart,
-#     test_drivers, test_static, test_pwave, test_patch, test_energy and the restart tests
-#     of test_damage and test_friction)
-#     (full suite on the plugin build); --tests none builds only.
+#     --tests subset runs a subset on both builds (the golden results, test_mpi, test_restart,
+#     test_drivers, test_static, test_pwave, test_patch, test_energy, test_interface and the
+#     restart and MPI tests of test_damage and test_friction; CI uses it); --tests none builds
+#     only.
 #
 # Environment: GPD_JOBS (build jobs, default nproc), GPD_LAMMPS_CACHE (cache root),
 #   GPD_DEBIAN_MIRROR (archive URL; default: first Debian archive in /etc/apt/sources.list*),
@@ -311,16 +311,19 @@ if ! ctest --test-dir "$PLUGIN_BUILD" --output-on-failure -j "$JOBS" > "$OUT/cte
 fi
 tail -n 3 "$OUT/ctest.log"
 
-run_suite "Open MPI plugin" plugin unittest/python
+SUBSET=(unittest/python/test_golden.py unittest/python/test_mpi.py unittest/python/test_restart.py
+        unittest/python/test_drivers.py unittest/python/test_static.py unittest/python/test_pwave.py
+        unittest/python/test_patch.py unittest/python/test_energy.py unittest/python/test_interface.py
+        unittest/python/test_damage.py::test_restart_in_the_middle_of_cracking
+        unittest/python/test_damage.py::test_mpi_same_broken_bonds
+        unittest/python/test_friction.py::test_restart_during_sliding)
 if [ "$TESTS" = all ]; then
+  run_suite "Open MPI plugin" plugin unittest/python
   run_suite "Open MPI in-tree" intree unittest/python
 else
-  run_suite "Open MPI in-tree (subset: MPI, restart, physics)" intree \
-    unittest/python/test_mpi.py unittest/python/test_restart.py unittest/python/test_drivers.py \
-    unittest/python/test_static.py unittest/python/test_pwave.py unittest/python/test_patch.py \
-    unittest/python/test_energy.py \
-    unittest/python/test_damage.py::test_restart_in_the_middle_of_cracking \
-    unittest/python/test_friction.py::test_restart_during_sliding
+  # the golden results (written with the wheel) and the MPI, restart and physics tests
+  run_suite "Open MPI plugin (subset: golden, MPI, restart, physics)" plugin "${SUBSET[@]}"
+  run_suite "Open MPI in-tree (subset: golden, MPI, restart, physics)" intree "${SUBSET[@]}"
 fi
 
 # ---- 6. the MPI test scenes on the wheel and on both Open MPI builds ---------------------

@@ -152,7 +152,8 @@ def measure(h, mu, slide):
                 tau_sn_max=float(ratio_series.max()), sn_mean=float(sn[st].mean()), slip_end=float(s[-1]),
                 w_fric=dw_w, int_sn_ds=integ_w, w_ratio=dw_w / (m * integ_w),
                 w_fric_total=dw, int_sn_ds_total=integ, w_ratio_total=dw / (m * integ),
-                curve=np.c_[s, tau / np.where(sn != 0, sn, np.nan)][:: max(1, len(s) // 400)].tolist())
+                curve=[[float(f"{v:.5g}") for v in row]
+                       for row in np.c_[s, tau / np.where(sn != 0, sn, np.nan)][:: max(1, len(s) // 400)]])
 
 
 def judge(r):
@@ -283,7 +284,7 @@ def figure(sw):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     FIG.mkdir(parents=True, exist_ok=True)
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    fig, ax = plt.subplots(figsize=(7.6, 4.6))
     styles = {0.0: "-", 30.0: "--", 45.0: ":"}
     for k, mu in enumerate(MUS):
         ax.axhline(mu, color=f"C{k}", lw=3, alpha=0.25)
@@ -298,9 +299,10 @@ def figure(sw):
     ax.axvline(WINDOW * sw["slide"] * 1e3, color="k", lw=0.5, ls="-.")
     ax.set_xlabel("slip of the upper half (mm)")
     ax.set_ylabel("tau / sigma_n")
-    ax.set_ylim(-0.05, 0.8)
-    ax.set_title(f"Direct shear, sigma_n 10 MPa, vs {sw['vs']:g} m/s (dash-dot: start of the averaging)", fontsize=8)
-    ax.legend(fontsize=7, ncol=2, loc="upper left")
+    ax.set_ylim(-0.05, 1.2)
+    ax.set_title(f"Direct shear, sigma_n 10 MPa, vs {sw['vs']:g} m/s (dash-dot: start of the averaging);\n"
+                 "mu 0.7 at theta 30 and 45 keeps oscillating (about 180 kHz)", fontsize=8)
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
     fig.tight_layout()
     fig.savefig(FIG / "direct_shear.png", dpi=130)
 

@@ -14,14 +14,20 @@ locked (it never slides); with mu = 0 it slides at once (sigma_1 = sigma_3).
 
     .venv/bin/python bench/joint_slip/run.py                 # 2D sweep (plane strain, in.joint_slip)
     .venv/bin/python bench/joint_slip/run.py --dim 3         # 3D sweep (in.joint_slip_3d)
-    .venv/bin/python bench/joint_slip/run.py --dx 5e-4 --cases 0.5:60 0.3:50 0.7:70 0:60
-    .venv/bin/python bench/joint_slip/run.py --ranks 2 --cases 0.5:60
-    .venv/bin/python bench/joint_slip/run.py --rate 5 --cases 0.5:60       # rate check
+    # checks (each appends to "checks" in results.json):
+    .venv/bin/python bench/joint_slip/run.py --dx 5e-4 --cases 0.5:60 0.3:50 0.7:70 0.5:80 0:60
+    .venv/bin/python bench/joint_slip/run.py --ranks 2 --cases 0.5:60 0.5:80
+    .venv/bin/python bench/joint_slip/run.py --dim 3 --ranks 2 --cases 0.5:60
+    .venv/bin/python bench/joint_slip/run.py --rate 10 --cases 0.5:60 0.5:80     # rate
+    .venv/bin/python bench/joint_slip/run.py --joff 0.5 --cases 0.5:60 0.5:80    # joint position
+    .venv/bin/python bench/joint_slip/run.py --dim 3 --dump --cases 0.5:60       # face traction
     .venv/bin/python bench/joint_slip/run.py --report-only   # results.md + figure from results.json
 
-A sweep (no --cases, default dx/ranks/rate) replaces that dimension's section of results.json;
-a run with --cases, --dx, --ranks or --rate is a check, stored under "checks" and compared
-with the sweep's value of the same case.  Runs 2 LAMMPS processes at once (--jobs); logs and
+A sweep (no --cases, default dx/ranks/rate/joff) replaces that dimension's section of
+results.json; a run with --cases, --dx, --ranks, --rate, --joff or --dump is a check, stored
+under "checks" and compared with the sweep's value of the same case (joint offset 0.25 dx).
+With --dump, 12 snapshots are written and the contact forces summed over one face give the
+face's tangential / normal ratio against the slip (= mu while the whole face slides).  Runs 2 LAMMPS processes at once (--jobs); logs and
 histories go to bench/joint_slip/work/ (git-ignored).
 
 Set-up (both dimensions):
@@ -31,9 +37,11 @@ Set-up (both dimensions):
     and stays locked: beta 80 in a 20 x 40 mm specimen rose past 220 MPa).  Its trace rises by
     (width/2) tan(beta) from the centre, so height = max(40 mm (2D) / 20 mm (3D),
     2 (n_w/2 tan(beta) + grip + 2) dx): 2D 40/40/46/66/120 mm at beta 40/50/60/70/80.
-  * The joint passes 0.25 dx beside the centre (`joff`), so that it never runs exactly
-    through a row of particles (at beta = 45 deg through the centre it would, and a row whose
-    bonds are all cut locks the joint).
+  * The joint passes `joff` = 0.25 dx beside the centre, so that it does not run exactly
+    through a row of particles (at beta = 45 deg through the centre it would).  The 3D sweep
+    is run at joff 0.25 and 0.5 dx: the 3D results depend on where the plane cuts the
+    lattice (a check scans joff), and at 0.25 dx the mu = 0 runs at beta 50 and 60 blow up
+    (particles at the prism's x = 0 edge, 0.07 dx from the plane, are ejected).
   * strain_end: 2.5 x the elastic strain at slip, (sigma_1 - sigma_3)_Jaeger / E' (E' = E /
     (1 - nu^2) in plane strain, E in 3D), at least 0.001; locked cases: the strain of an
     elastic (sigma_1 - sigma_3) = 10 sigma_3; mu = 0: max(0.002, 15 rate H / c_p), about six
@@ -51,12 +59,17 @@ Measured sliding stress (the definition):
     ratio to Jaeger; the slip at the end, estimated from the inelastic axial shortening
     (strain_end - (sigma_end - sigma_start) / E') * height / sin(beta).
   * Slid or not: slid when the axial stress at the end (mean over the last 10 % of the run)
-    is below sigma_start + 0.5 E' strain_end (half the elastic rise).  A case that did not slide has no sliding stress (reported as its final stress).
+    is below sigma_start + 0.5 E' strain_end (half the elastic rise).  A case that did not
+    slide has no sliding stress (reported as its final stress).
 
-Targets (the issue): mu = 0.3, 0.5, 0.7 at >= 4 angles, measured / Jaeger within 10 %
-(0.9 <= ratio <= 1.1); mu = 0: (sigma_1 - sigma_3) / sigma_3 <= 0.1; locked angles
+Targets (the issue): mu = 0.3, 0.5, 0.7 at >= 4 angles, the measured sliding stress
+sigma_1 / Jaeger's sigma_1 within 10 % (0.9 <= ratio <= 1.1; the ratio of sigma_1 - sigma_3,
+stricter, is reported too); mu = 0: (sigma_1 - sigma_3) / sigma_3 <= 0.1; locked angles
 (1 - mu cot beta <= 0): no sliding.  Writes results.json, results.md and
-doc/figures/joint_slip.png; the runtime (wall, and CPU summed over the runs) is printed.
+doc/figures/joint_slip.png; the runtime (wall, and CPU summed over the runs) is printed, and
+the plugin's sha1/mtime is recorded per run (the plugin may be rebuilt during a sweep).
+Default sweeps: 2D 23 runs, about 2 min on 2 cores (113 s CPU); 3D 19 runs, about 6 min
+(about 690 s CPU) on 2 otherwise idle cores.
 """
 
 import argparse
@@ -138,17 +151,20 @@ TOL0 = 0.10                    # mu = 0: (sigma_1 - sigma_3) / sigma_3
 MUS = (0.3, 0.5, 0.7)
 BETAS = {2: (40.0, 50.0, 60.0, 70.0, 80.0), 3: (40.0, 50.0, 60.0, 70.0)}
 LOCKED = {0.3: 10.0, 0.5: 20.0, 0.7: 30.0}    # 1 - mu cot beta < 0
+JOFFS3 = (0.25, 0.5)           # 3D sweep: joint offsets (dx)
 
 
 def sweep_cases(dim):
+    """(mu, beta, joff) of a sweep; 3D at two joint positions (its results depend on it)."""
     if dim == 2:
         cases = [(mu, b) for mu in MUS for b in (LOCKED[mu],) + BETAS[2]]
         cases += [(0.0, b) for b in BETAS[2]]
-    else:
-        cases = [(0.5, b) for b in (LOCKED[0.5],) + BETAS[3]]
-        cases += [(0.3, 60.0), (0.7, 60.0), (0.7, 70.0)]
-        cases += [(0.0, 50.0), (0.0, 60.0)]
-    return cases
+        return [(mu, b, JOFF) for mu, b in cases]
+    cases = [(0.5, b) for b in (LOCKED[0.5],) + BETAS[3]]
+    cases += [(0.3, 60.0), (0.7, 60.0), (0.7, 70.0)]
+    cases += [(0.0, 50.0), (0.0, 60.0)]
+    # the locked case once (it does not slide at either offset)
+    return [(mu, b, j) for j in JOFFS3 for mu, b in cases if j == JOFF or math.isfinite(jaeger(b, mu))]
 
 
 def jaeger(beta, mu):
@@ -284,7 +300,7 @@ def measure(h, mu, dim, beta, height, dx):
                 measured=(plateau - SIG3) / SIG3, slip_end_dx=inel / math.sin(math.radians(beta)) / dx,
                 work_final=float(w[-1]), pairs0=float(h[0, 4] + h[0, 5]) if h.shape[1] > 5 else math.nan,
                 pairs_end=float(nstick + nslip), pairs_slip_end=float(nslip),
-                curve=h[:: max(1, n // 300), 1:4].tolist())
+                curve=[[float(f"{v:.5g}") for v in row] for row in h[:: max(1, n // 100), 1:4]])
 
 
 def judge(r):
@@ -324,13 +340,13 @@ def main():
     if not args.report_only:
         WORK.mkdir(exist_ok=True)
         check = bool(args.cases) or args.dump or args.joff != JOFF or args.dx != 1e-3 or args.ranks != 1 or args.rate != RATE
-        cases = ([tuple(float(v) for v in c.split(":")) for c in args.cases] if args.cases
+        cases = ([tuple(float(v) for v in c.split(":")) + (args.joff,) for c in args.cases] if args.cases
                  else sweep_cases(args.dim))
         jobs = max(1, args.jobs // args.ranks)
         t0 = time.time()
         with ThreadPoolExecutor(jobs) as ex:
             out = list(ex.map(lambda c: run_case(args.dim, c[0], c[1], args.dx, args.ranks, args.rate,
-                                                   args.dump, args.joff), cases))
+                                                   args.dump, c[2]), cases))
         wall = time.time() - t0
         failed = [r["failed"] for r in out if "failed" in r]
         out = [r for r in out if "failed" not in r]
@@ -344,6 +360,8 @@ def main():
                     dx=args.dx, ranks=args.ranks, rate=args.rate)
         res = load()        # again: another invocation may have written checks meanwhile
         if check:
+            for r in out:
+                r.pop("curve", None)      # keep results.json small: checks store the numbers only
             res.setdefault("checks", []).append(dict(meta, dim=args.dim, cases=out))
         else:
             res[f"{args.dim}d"] = dict(meta, cases=out)
@@ -356,11 +374,11 @@ def fmt(x, d=3):
 
 
 def table(cases):
-    lines = ["| mu | beta (deg) | height (mm) | measured sigma_1 (MPa) | Jaeger sigma_1 (MPa) | ratio sigma_1 | "
+    lines = ["| mu | beta (deg) | joff (dx) | height (mm) | measured sigma_1 (MPa) | Jaeger sigma_1 (MPa) | ratio sigma_1 | "
              "(s1-s3)/s3 measured | (s1-s3)/s3 Jaeger | ratio (s1-s3) | std (MPa) | peak (MPa) | ratio peak | "
              "slip at end (dx) | pairs in contact end/start | verdict |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for r in sorted(cases, key=lambda r: (r["mu"], r["beta"])):
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in sorted(cases, key=lambda r: (r["mu"], r["beta"], r.get("joff", JOFF))):
         th = r["theory"]
         s1th = SIG3 * (1 + th) / 1e6 if math.isfinite(th) else math.inf
         if r["mu"] > 0 and not math.isfinite(th):
@@ -369,7 +387,7 @@ def table(cases):
             meas = f"no slide: {r['sigma1_final'] / 1e6:.0f} at end"
         else:
             meas = f"{r['sigma1'] / 1e6:.1f}"
-        lines.append(f"| {r['mu']:g} | {r['beta']:g} | {r['height'] * 1e3:.0f} | {meas} | {fmt(s1th, 1)} | "
+        lines.append(f"| {r['mu']:g} | {r['beta']:g} | {r.get('joff', JOFF):g} | {r['height'] * 1e3:.0f} | {meas} | {fmt(s1th, 1)} | "
                      f"{fmt(r.get('ratio_sigma1', math.nan))} | {r['measured']:.3f} | {fmt(th)} | {fmt(r['ratio'])} | "
                      f"{r['sigma1_std'] / 1e6:.1f} | {r['sigma1_peak'] / 1e6:.1f} | {fmt(r.get('ratio_peak', math.nan))} | "
                      f"{r['slip_end_dx']:.2f} | "
@@ -414,19 +432,35 @@ def report(res):
     checks = res.get("checks", [])
     if checks:
         lines += ["## Checks (resolution, ranks, rate) against the sweep", "",
-                  "| dim | mu | beta | dx (mm) | ranks | rate (1/s) | sigma_1 (MPa) | sweep sigma_1 (MPa) | change | "
-                  "(s1-s3)/s3 | verdict |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+                  "| dim | mu | beta | dx (mm) | ranks | rate (1/s) | joff (dx) | sigma_1 (MPa) | sweep sigma_1 (MPa) | "
+                  "change | ratio sigma_1 | (s1-s3)/s3 | verdict | plugin |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for c in checks:
-            base = {(r["mu"], r["beta"]): r for r in res.get(f"{c['dim']}d", {}).get("cases", [])}
+            base = {(r["mu"], r["beta"]): r for r in res.get(f"{c['dim']}d", {}).get("cases", [])
+                    if r.get("joff", JOFF) == JOFF}
             for r in c["cases"]:
                 b = base.get((r["mu"], r["beta"]))
                 s = r["sigma1"] if r["slid"] else r["sigma1_final"]
                 bs = (b["sigma1"] if b["slid"] else b["sigma1_final"]) if b else math.nan
                 ch = f"{(s - bs) / bs * 100:+.2f} %" if b else "n/a"
                 lines.append(f"| {c['dim']} | {r['mu']:g} | {r['beta']:g} | {r['dx'] * 1e3:g} | {r['ranks']} | "
-                             f"{r['rate']:g} | {s / 1e6:.2f} | {bs / 1e6:.2f} | {ch} | {r['measured']:.3f} | "
-                             f"{r['verdict']} |")
+                             f"{r['rate']:g} | {r.get('joff', JOFF):g} | {s / 1e6:.2f} | {bs / 1e6:.2f} | {ch} | "
+                             f"{fmt(r.get('ratio_sigma1', math.nan))} | {r['measured']:.3f} | {r['verdict']} | "
+                             f"{r['plugin'][-1][:10] if r.get('plugin') else '?'}{' (dump)' if r.get('face') else ''} |")
         lines.append("")
+        faces = [r for c in checks for r in c["cases"] if r.get("face")]
+        if faces:
+            lines += ["Face traction (--dump): contact forces summed over one face of the joint, tangential / "
+                      "normal (= mu while the whole face slides), at the last snapshots:", "",
+                      "| dim | mu | beta | joff | Ft/Fn at the last 3 snapshots | slip there (dx) | ratio sigma_1 |",
+                      "|---|---|---|---|---|---|---|"]
+            for r in faces:
+                q = r["face"][-3:]
+                ratios = " / ".join(f"{x['ratio']:.3f}" for x in q)
+                slips = " / ".join(f"{x['slip_dx']:.3f}" for x in q)
+                lines.append(f"| {r['dim']} | {r['mu']:g} | {r['beta']:g} | {r.get('joff', JOFF):g} | {ratios} | "
+                             f"{slips} | {fmt(r.get('ratio_sigma1', math.nan))} |")
+            lines.append("")
     lines += ["![joint slip](../../doc/figures/joint_slip.png)", ""]
     (HERE / "results.md").write_text("\n".join(lines) + "\n")
     figure(res)
@@ -437,7 +471,7 @@ def figure(res):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     FIG.mkdir(parents=True, exist_ok=True)
-    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    fig, ax = plt.subplots(figsize=(7.0, 5.6))
     floor = 0.02
     for k, mu in enumerate(MUS):
         lock = math.degrees(math.atan(mu))
@@ -453,7 +487,13 @@ def figure(res):
             mu = r["mu"]
             col = "C3" if mu == 0 else f"C{MUS.index(mu)}"
             kw = dict(color=col, mfc=col if fill else "none", ms=6 if fill else 8, ls="none")
-            if r["slid"]:
+            mk = "D" if dim == 3 and r.get("joff", JOFF) != JOFF else ("s" if dim == 3 else "o")
+            if mu == 0 and r["verdict"] != "pass":
+                y = (r["sigma1"] if r["slid"] else r["sigma1_final"]) / SIG3 - 1.0
+                ax.plot(r["beta"], y, mk, **kw)
+                ax.annotate(f"3D, offset {r.get('joff', JOFF):g}: blow-up",
+                            xy=(r["beta"], y), xytext=(r["beta"] + 3, y), fontsize=6, color=col, va="center")
+            elif r["slid"]:
                 ax.plot(r["beta"], max(r["measured"], floor), mk, **kw)
                 if mu > 0:
                     ax.plot(r["beta"] + (0.8 if dim == 3 else 0.0), (r["sigma1_peak"] - SIG3) / SIG3, "_",
@@ -464,7 +504,8 @@ def figure(res):
                 ax.annotate("", xy=(r["beta"], y * 1.6), xytext=(r["beta"], y),
                             arrowprops=dict(arrowstyle="->", color=col, lw=1))
     ax.plot([], [], "ko", label="GPD plane strain")
-    ax.plot([], [], "ks", mfc="none", ms=8, label="GPD 3D")
+    ax.plot([], [], "ks", mfc="none", ms=8, label=f"GPD 3D, joint offset {JOFF:g} dx")
+    ax.plot([], [], "kD", mfc="none", ms=8, label=f"GPD 3D, joint offset {JOFFS3[-1]:g} dx")
     ax.plot([], [], "C3o", label="GPD mu 0 (slides at once)")
     ax.plot([], [], "k_", ms=9, mew=1.5, label="peak (onset of sliding)")
     ax.set_yscale("log")
@@ -472,9 +513,9 @@ def figure(res):
     ax.set_xlim(5, 90)
     ax.set_xlabel("angle beta between the loading axis and the joint normal (deg)")
     ax.set_ylabel("(sigma_1 - sigma_3) / sigma_3 at slip")
-    ax.set_title("Joint slip, sigma_3 = 20 MPa: plateau mean (markers), peak (dashes); "
-                 "arrows: locked, no slide", fontsize=8)
-    ax.legend(fontsize=7, loc="upper center", ncol=2)
+    ax.set_title("Joint slip, sigma_3 = 20 MPa: plateau mean (markers), peak (dashes); arrows: locked, "
+                 f"no slide;\nmu 0 values below {floor:g} drawn at {floor:g}", fontsize=8)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3)
     fig.tight_layout()
     fig.savefig(FIG / "joint_slip.png", dpi=130)
 
