@@ -120,7 +120,9 @@ void ComputeGPDAtom::compute_peratom()
             value = solid.model->volume(atom->rmass_flag ? atom->rmass[i] : atom->mass[type[i]], type[i]);
             break;
           case NBOND:
-            for (int k = 0; k < bonds->bonds_of(i); k++) value += bonds->intact(i, k) ? 1.0 : 0.0;
+            // a bond broken at the end of this step is broken (its force leaves at the next one)
+            for (int k = 0; k < bonds->bonds_of(i); k++)
+              value += bonds->intact(i, k) && !bonds->pending(i, k) ? 1.0 : 0.0;
             break;
           case FRAGMENT:
             value = solid.fragment[i] ? 1.0 : 0.0;

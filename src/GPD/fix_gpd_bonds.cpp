@@ -32,7 +32,7 @@ constexpr double RESTART_VERSION = 2.0;
 
 FixGPDBonds::FixGPDBonds(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), bonds_created(false), configured(false), cutoff(0.0), list(nullptr), grown(0), stamp(0),
-    prd0{0.0, 0.0, 0.0}, nbroken{0.0, 0.0, 0.0}, pending{0.0, 0.0, 0.0}, maxbond(0), npartner(nullptr),
+    prd0{0.0, 0.0, 0.0}, nbroken{0.0, 0.0, 0.0}, uncommitted{0.0, 0.0, 0.0}, any_deferred(false), maxbond(0), npartner(nullptr),
     partner(nullptr), ref(nullptr), bits(nullptr), state(nullptr), x0(nullptr)
 {
   if (narg != 3 || strcmp(arg[0], STORE_ID) != 0)
@@ -78,7 +78,8 @@ FixGPDBonds *FixGPDBonds::instance(LAMMPS *lmp)
 
 int FixGPDBonds::setmask()
 {
-  return POST_NEIGHBOR | MIN_POST_NEIGHBOR;
+  // PRE_FORCE: deferred breaks leave the forces at the next force evaluation of a step
+  return POST_NEIGHBOR | MIN_POST_NEIGHBOR | PRE_FORCE;
 }
 
 void FixGPDBonds::configure(double cut, const gpd::TypePairTable<int> &bonded_types)
@@ -322,20 +323,41 @@ void FixGPDBonds::check_bonds()
    breaking, counted once per bond by the lower-ID end
 ------------------------------------------------------------------------- */
 
-void FixGPDBonds::break_bond(int i, int k, gpd::BreakReason why)
+void FixGPDBonds::break_bond(int i, int k, gpd::BreakReason why, bool deferred)
 {
-  bits[i][k] = (bits[i][k] & ~gpd::bond_bits::kIntact) | gpd::break_bits(why);
+  if (deferred) {
+    bits[i][k] |= gpd::break_bits(why) | gpd::bond_bits::kPending;
+    any_deferred = true;
+  } else {
+    bits[i][k] = (bits[i][k] & ~gpd::bond_bits::kIntact) | gpd::break_bits(why);
+  }
+  // clients recompute what depends on the bond (D_i now; the pair's correction, from the
+  // same intact bonds until the deferred break is applied)
   state[i] |= change_mask();
-  if (atom->tag[i] < partner[i][k]) pending[(int) why] += 1.0;
+  if (atom->tag[i] < partner[i][k]) uncommitted[(int) why] += 1.0;
+}
+
+void FixGPDBonds::apply_deferred_breaks()
+{
+  if (!any_deferred) return;
+  any_deferred = false;
+  constexpr int mask = gpd::bond_bits::kPending | gpd::bond_bits::kIntact;
+  const int changed = change_mask();
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int k = 0; k < npartner[i]; k++)
+      if (bits[i][k] & gpd::bond_bits::kPending) {
+        bits[i][k] &= ~mask;
+        state[i] |= changed;
+      }
 }
 
 void FixGPDBonds::commit_breaks()
 {
   double total[3];
-  MPI_Allreduce(pending, total, 3, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(uncommitted, total, 3, MPI_DOUBLE, MPI_SUM, world);
   for (int r = 0; r < 3; r++) {
     nbroken[r] += total[r];
-    pending[r] = 0.0;
+    uncommitted[r] = 0.0;
   }
 }
 
@@ -597,6 +619,7 @@ int FixGPDBonds::unpack_atom(int i, const double *buf)
     ref[i][3 * k + 1] = buf[m++];
     ref[i][3 * k + 2] = buf[m++];
     bits[i][k] = (int) buf[m++];
+    if (bits[i][k] & gpd::bond_bits::kPending) any_deferred = true;
     for (Column &c : columns)
       if (c.per_bond)
         for (int q = 0; q < c.width; q++) c.data[i][c.width * k + q] = buf[m++];

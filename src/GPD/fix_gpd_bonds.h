@@ -44,6 +44,7 @@ class FixGPDBonds : public Fix {
   void setup_post_neighbor() override;
   void post_neighbor() override;
   void min_setup(int) override {}
+  void pre_force(int) override { apply_deferred_breaks(); }
   void min_post_neighbor() override { post_neighbor(); }
 
   void write_restart(FILE *) override;
@@ -95,8 +96,13 @@ class FixGPDBonds : public Fix {
 
   // Breaks the side of bond k stored with local atom i (each end breaks its own side from the
   // same data). The bond is counted once, by the end with the lower atom ID, in pending counts
-  // that commit_breaks() adds up over the ranks.
-  void break_bond(int i, int k, gpd::BreakReason why);
+  // that commit_breaks() adds up over the ranks. A deferred break (damage at the end of a step)
+  // keeps the bond intact for the forces until apply_deferred_breaks() at the next step's
+  // force evaluation, so that the forces recomputed at the setup of a following run are those
+  // the step ended with (a split or restarted run continues exactly).
+  void break_bond(int i, int k, gpd::BreakReason why, bool deferred = false);
+  void apply_deferred_breaks();
+  bool pending(int i, int k) const { return bits[i][k] & gpd::bond_bits::kPending; }
   void commit_breaks();    // collective
   double broken(gpd::BreakReason why) const { return nbroken[(int) why]; }
   double broken_total() const { return nbroken[0] + nbroken[1] + nbroken[2]; }
@@ -131,7 +137,8 @@ class FixGPDBonds : public Fix {
   int grown;    // rows allocated so far
   int stamp;
   double prd0[3];    // box lengths when the bonds were created (periodic images)
-  double nbroken[3], pending[3];    // global counts by gpd::BreakReason, this rank's uncommitted ones
+  double nbroken[3], uncommitted[3];    // global counts by gpd::BreakReason, this rank's uncommitted ones
+  bool any_deferred;                    // this rank has deferred breaks to apply
   std::string fallback_contact;
 
   int maxbond;    // slots per atom, the same on every rank

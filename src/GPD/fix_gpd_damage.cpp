@@ -183,9 +183,9 @@ FixGPDDamage::~FixGPDDamage()
 
 int FixGPDDamage::setmask()
 {
-  // PRE_FORCE only for setup_pre_force (flaws cut before the first force evaluation);
-  // pre_force itself does nothing
-  // POST_FORCE: the cohesive forces of the softening law
+  // PRE_FORCE only for setup_pre_force (flaws cut before the first force evaluation); the
+  // bond store applies the breaks deferred from the end of the last step in its pre_force
+  // POST_FORCE: the cohesive forces of the softening law, also at a run's set-up
   return END_OF_STEP | PRE_FORCE | (softening ? POST_FORCE : 0);
 }
 
@@ -381,6 +381,12 @@ void FixGPDDamage::apply_flaws()
    onset on every intact bond with both ends in the group (eqs. 21-23)
 ------------------------------------------------------------------------- */
 
+// the cohesive forces belong to the forces of the set-up, as to those of every step
+void FixGPDDamage::setup(int vflag)
+{
+  if (softening) post_force(vflag);
+}
+
 void FixGPDDamage::end_of_step()
 {
   if (!pair->state().valid) return;
@@ -452,7 +458,10 @@ void FixGPDDamage::evaluate()
       if (same_strength && gmean < SCREEN_MARGIN * lambda) continue;
       const gpd::PlaneFailure pf = gpd::bond_failure(st.hb, st.sigma_t, lambda, gpd::from_voigt(sv), n, cone, dim);
       if (pf.ratio < 1.0) continue;
-      bonds->break_bond(i, k, pf.mode == gpd::Onset::Tension ? gpd::BreakReason::Tension : gpd::BreakReason::Shear);
+      // deferred: the forces of this step stay those the step was integrated with, also when
+      // they are recomputed at the set-up of a following run (exact continuation)
+      bonds->break_bond(i, k, pf.mode == gpd::Onset::Tension ? gpd::BreakReason::Tension : gpd::BreakReason::Shear,
+                        true);
       set_face_normal(solid, i, j, t.slot(i, k), pf.normal);
       if (softening) {    // the crack opens against a cohesive traction (eqs. 24a-24c)
         bonds->set_bond_bits(i, k, gpd::bond_bits::kCohesive, 0);
@@ -495,7 +504,7 @@ void FixGPDDamage::update_damage()
   const gpd::Kernel &kernel = pair->model().kernel();
   for (int i = 0; i < atom->nlocal; i++) {
     if (!bonds->flag(i, damage_stale)) continue;
-    damage[i] = gpd::broken_fraction(t, i, kernel, true);
+    damage[i] = gpd::broken_fraction(t, i, kernel, true, true);
     bonds->clear_flag(i, damage_stale);
   }
 }
@@ -503,6 +512,12 @@ void FixGPDDamage::update_damage()
 /* ----------------------------------------------------------------------
    law softening (theory §3.5, eqs. 24a-24c): the cohesive force of each opening bond
 ------------------------------------------------------------------------- */
+
+// a bond whose break is still deferred carries the elastic force, not yet the cohesive one
+static bool cohesive_now(int bits)
+{
+  return (bits & gpd::bond_bits::kCohesive) && !(bits & gpd::bond_bits::kPending);
+}
 
 void FixGPDDamage::post_force(int)
 {
@@ -519,7 +534,7 @@ void FixGPDDamage::post_force(int)
   // crack-area shares of the atoms with a cohesive bond (eq. 24b)
   for (int i = 0; i < nlocal; i++) {
     bool any = false;
-    for (int k = 0; k < t.bonds(i) && !any; k++) any = t.bits_of(i, k) & gpd::bond_bits::kCohesive;
+    for (int k = 0; k < t.bonds(i) && !any; k++) any = cohesive_now(t.bits_of(i, k));
     if (!any) continue;
     double len = 0.0;
     for (int k = 0; k < t.bonds(i); k++) len += t.ref_length(i, k);
@@ -536,7 +551,7 @@ void FixGPDDamage::post_force(int)
   double *cohesive = bonds->bond_column(col_cohesive);
   for (int i = 0; i < nlocal; i++) {
     for (int k = 0; k < t.bonds(i); k++) {
-      if (!(t.bits_of(i, k) & gpd::bond_bits::kCohesive)) continue;
+      if (!cohesive_now(t.bits_of(i, k))) continue;
       const int j = t.partner_of(i, k);
       if (j < 0) continue;
       double e[3] = {0.0, 0.0, 0.0}, r = 0.0;

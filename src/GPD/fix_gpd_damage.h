@@ -37,6 +37,7 @@ class FixGPDDamage : public Fix {
   void init() override;
   void setup_pre_force(int) override;
   void pre_force(int) override {}
+  void setup(int) override;
   void end_of_step() override;
   void post_force(int) override;
   double compute_vector(int) override;

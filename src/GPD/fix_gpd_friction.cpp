@@ -36,7 +36,7 @@ using gpd::kTouch;
 FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), contact_distance(0.0), use_bodies(false), prescribed_bit(0), pair(nullptr), bonds(nullptr),
     list(nullptr), nmax(0), vf(nullptr), normal(nullptr), mass_of(nullptr), ncontact(nullptr), fcontact(nullptr), fdot(nullptr), col_face(-1),
-    fallback(false), idle(false), work(0.0), nstick(0.0), nslip(0.0)
+    col_force(-1), forces_step(-1), fallback(false), idle(false), work(0.0), nstick(0.0), nslip(0.0)
 {
   if (narg < 5 || strcmp(arg[3], "mu_k") != 0)
     error->all(FLERR, "fix gpd/friction: syntax is 'fix ID group gpd/friction mu_k M [mu_s S] "
@@ -168,6 +168,8 @@ void FixGPDFriction::init()
   bonds = FixGPDBonds::find(lmp);
   if (!bonds) error->all(FLERR, "fix gpd/friction: pair gpd/bond has no bond store yet");
   fallback = bonds->fallback_contact_id() == id;
+  // the contact forces of the last step move with their atoms and go into restart files
+  col_force = bonds->add_atom_column(std::string("contact_force:") + id, 3, 0.0);
   const int ntypes = atom->ntypes;
   for (int a = 1; a <= ntypes; a++)
     for (int b = a; b <= ntypes; b++)
@@ -177,16 +179,21 @@ void FixGPDFriction::init()
                    "so they touch instead",
                    a, b, a, b);
   if (use_bodies) {
-    if (contact_distance <= 0.0) contact_distance = domain->lattice ? domain->lattice->xlattice : 0.0;
+    const bool from_lattice = contact_distance <= 0.0;
+    if (from_lattice) contact_distance = domain->lattice ? domain->lattice->xlattice : 0.0;
     if (!(contact_distance > 0.0))
       error->all(FLERR, "fix gpd/friction: give the contact distance of bodies with 'distance d'");
     // candidates reach a lateral offset of kLateralReach d (eq. 28c) within the pair's list
     const double reach = kTouch * contact_distance * std::sqrt(1.0 + gpd::kLateralReach * gpd::kLateralReach);
     if (reach > pair->model().bond_cutoff())
       error->all(FLERR,
-                 "fix gpd/friction: contact distance {} reaches {} (with the lateral reach of 0.75 d), "
+                 "fix gpd/friction: contact distance {}{} reaches {} (with the lateral reach of 0.75 d), "
                  "beyond the pair cutoff 2h = {}; use a smaller distance or a larger h",
-                 contact_distance, reach, pair->model().bond_cutoff());
+                 contact_distance,
+                 from_lattice ? " (the default: the lattice spacing; after read_restart repeat the lattice "
+                                "command or give 'distance d')"
+                              : "",
+                 reach, pair->model().bond_cutoff());
     neighbor->add_request(this, NeighConst::REQ_FULL);
   }
   if (strcmp(update->integrate_style, "verlet") != 0)
@@ -223,9 +230,30 @@ void FixGPDFriction::init_list(int, NeighList *ptr)
   list = ptr;
 }
 
+/* ----------------------------------------------------------------------
+   At the set-up of a run that continues the last step (a following run, or a restart), the
+   forces are recomputed at the same positions; the contact forces are those of that step,
+   re-applied: computed anew from the full-step velocity they would differ, and the step's
+   frictional work would be counted twice. Otherwise (the first run, or after reset_timestep)
+   they are computed.
+------------------------------------------------------------------------- */
+
 void FixGPDFriction::setup(int vflag)
 {
-  post_force(vflag);
+  if (forces_step < 0 || forces_step != update->ntimestep || !bonds || !bonds->created()) {
+    post_force(vflag);
+    return;
+  }
+  grow();
+  const double *stored = bonds->atom_column(col_force);
+  double **f = atom->f;
+  const int *mask = atom->mask;
+  const int dim = domain->dimension;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int d = 0; d < 3; d++) {
+      fcontact[i][d] = stored[3 * (size_t) i + d];
+      if (d < dim && !(mask[i] & prescribed_bit)) f[i][d] += fcontact[i][d];
+    }
 }
 
 void FixGPDFriction::post_force(int)
@@ -235,6 +263,7 @@ void FixGPDFriction::post_force(int)
   // fallback contact of fix gpd/damage is idle while a fix gpd/friction of the input exists
   if (idle || (!use_bodies && bonds->broken_total() == 0.0)) {
     nstick = nslip = 0.0;
+    forces_step = -1;
     return;
   }
   grow();
@@ -285,6 +314,17 @@ void FixGPDFriction::post_force(int)
       comm->forward_comm(this, comm_fields.width());
     }
   }
+  // each particle's contacts are summed first, then added to its force: the set-up of a
+  // following run re-applies the same sum (setup())
+  const int *mask = atom->mask;
+  double *stored = bonds->atom_column(col_force);
+  for (int i = 0; i < nlocal; i++)
+    for (int d = 0; d < 3; d++) {
+      if (d < dim && !(mask[i] & prescribed_bit)) f[i][d] += fcontact[i][d];
+      stored[3 * (size_t) i + d] = fcontact[i][d];
+    }
+  forces_step = update->ntimestep;
+
   double local[3] = {dwork, dstick, dslip}, total[3];
   MPI_Allreduce(local, total, 3, MPI_DOUBLE, MPI_SUM, world);
   work += total[0];
@@ -394,10 +434,9 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
     const gpd::FrictionLaw &lw = laws(type[i], type[j]);
     const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, overlap));
     if (c.mode == gpd::ContactMode::Open) return;
-    for (int d = 0; d < D; d++) {
-      if (!fixed_i) f[i][d] -= c.on_j[d];    // prescribed motion: the reaction is reported only
-      fcontact[i][d] -= c.on_j[d];
-    }
+    // summed per particle, added to f after all contacts (a prescribed particle's is only
+    // reported: its motion is imposed)
+    for (int d = 0; d < D; d++) fcontact[i][d] -= c.on_j[d];
     if (tag[i] < tag[j]) {
       if (c.mode == gpd::ContactMode::Stick)
         dstick += 1.0;
@@ -455,17 +494,23 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
         contact(i, j, Vec(xij / r), w, r0 - r);
       }
     }
-    // separate bodies from the neighbor list
+    // separate bodies from the neighbor list, in the order of the partners' IDs: the sum of a
+    // particle's contacts does not depend on the order of a list rebuilt at a run's set-up
     if (use_bodies && list) {
       const int *jlist = list->firstneigh[i];
       const int jnum = list->numneigh[i];
+      candidates.clear();
       for (int jj = 0; jj < jnum; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
         if (!body_pair(type[i], type[j]) || !(mask[j] & groupbit)) continue;
+        double rsq = 0.0;
+        for (int d = 0; d < D; d++) rsq += (x[j][d] - x[i][d]) * (x[j][d] - x[i][d]);
+        if (rsq < reachsq && rsq > 0.0) candidates.push_back(j);
+      }
+      std::sort(candidates.begin(), candidates.end(), [&](int a, int b) { return tag[a] < tag[b]; });
+      for (const int j : candidates) {
         Vec r;
         for (int d = 0; d < D; d++) r[d] = x[j][d] - x[i][d];
-        const double rsq = r.squaredNorm();
-        if (!(rsq < reachsq && rsq > 0.0)) continue;
         gpd::SurfacePoint<D> p_i, p_j;
         for (int d = 0; d < D; d++) {
           p_i.a[d] = normal[i][d];
@@ -497,18 +542,25 @@ void FixGPDFriction::unpack_forward_comm(int n, int first, double *buf)
   comm_fields.unpack(n, first, buf);
 }
 
+// global state: the work, the last step's contact counts and the step whose contact forces
+// the bond store keeps (per atom, column contact_force:ID)
 void FixGPDFriction::write_restart(FILE *fp)
 {
   if (comm->me == 0) {
-    int size = sizeof(double);
+    double list[4] = {work, nstick, nslip, (double) forces_step};
+    int size = 4 * sizeof(double);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(&work, sizeof(double), 1, fp);
+    fwrite(list, sizeof(double), 4, fp);
   }
 }
 
 void FixGPDFriction::restart(char *buf)
 {
-  work = ((double *) buf)[0];
+  const double *list = (const double *) buf;
+  work = list[0];
+  nstick = list[1];
+  nslip = list[2];
+  forces_step = (bigint) list[3];
 }
 
 double FixGPDFriction::memory_usage()

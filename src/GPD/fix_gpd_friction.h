@@ -68,6 +68,9 @@ class FixGPDFriction : public Fix {
   double **fdot;        // predicted rate of the deformation gradient (rows of 9), then the
                         // surface vector s_i (3) of the particles with a broken bond
   int col_face;         // the bond store's column of crack-face reference normals, -1 if none
+  int col_force;        // the bond store's column of the last step's contact forces
+  bigint forces_step;   // the step whose contact forces that column holds, -1 if none
+  std::vector<int> candidates;    // body contacts of one particle, in the order of their IDs
   GPDCommFields comm_fields;
   bool fallback;    // the frictionless contact fix gpd/damage adds (the bond store says so)
   bool idle;        // the fallback while another gpd/friction fix handles the faces
