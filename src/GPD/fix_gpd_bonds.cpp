@@ -258,6 +258,20 @@ void FixGPDBonds::communicate_reference()
   comm->forward_comm(this);
 }
 
+bool FixGPDBonds::within_bond_reach(int i, int j) const
+{
+  const int dim = domain->dimension;
+  const int periodic[3] = {domain->xperiodic, domain->yperiodic, dim == 3 ? domain->zperiodic : 0};
+  double rsq = 0.0;
+  for (int d = 0; d < dim; d++) {
+    double e = x0[j][d] - x0[i][d];
+    if (periodic[d]) e = gpd::minimum_image_component(e, prd0[d]);
+    rsq += e * e;
+  }
+  // the same threshold as create_bonds()
+  return rsq < cutoff * cutoff * (1.0 - 1.0e-9);
+}
+
 /* ----------------------------------------------------------------------
    At the setup of every later run: each bond's partner must still be the atom it was
    created with. Commands that delete or renumber atoms (delete_atoms, reset_atoms id)

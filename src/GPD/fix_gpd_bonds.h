@@ -90,6 +90,11 @@ class FixGPDBonds : public Fix {
   bool intact(int i, int k) const { return bits[i][k] & gpd::bond_bits::kIntact; }
   void set_bond_bits(int i, int k, int set, int clear) { bits[i][k] = (bits[i][k] | set) & ~clear; }
 
+  // Whether local or ghost atoms i, j were within the bond reach of each other in the reference
+  // configuration (the predicate the bonds were created with; ghosts' reference positions as
+  // last sent by communicate_reference()): pairs of bonded types that are not, never had a bond.
+  bool within_bond_reach(int i, int j) const;
+
   bool flag(int i, int mask) const { return state[i] & mask; }
   void set_flag(int i, int mask) { state[i] |= mask; }
   void clear_flag(int i, int mask) { state[i] &= ~mask; }

@@ -35,7 +35,7 @@ using gpd::kTouch;
 
 FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), contact_distance(0.0), use_bodies(false), prescribed_bit(0), pair(nullptr), bonds(nullptr),
-    list(nullptr), nmax(0), vf(nullptr), normal(nullptr), mass_of(nullptr), ncontact(nullptr), fcontact(nullptr), fdot(nullptr), col_face(-1),
+    list(nullptr), list_built(-1), nmax(0), vf(nullptr), normal(nullptr), mass_of(nullptr), ncontact(nullptr), fcontact(nullptr), fdot(nullptr), col_face(-1),
     col_force(-1), forces_step(-1), fallback(false), idle(false), work(0.0), nstick(0.0), nslip(0.0)
 {
   if (narg < 5 || strcmp(arg[3], "mu_k") != 0)
@@ -195,6 +195,10 @@ void FixGPDFriction::init()
                               : "",
                  reach, pair->model().bond_cutoff());
     neighbor->add_request(this, NeighConst::REQ_FULL);
+  } else {
+    // particles of one body that never had a bond touch (fragments, debris; theory §4.5):
+    // found in the bodies' list, or else in an occasional list built only once cracks exist
+    neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL);
   }
   if (strcmp(update->integrate_style, "verlet") != 0)
     error->all(FLERR, "fix gpd/friction requires run_style verlet");
@@ -280,6 +284,9 @@ void FixGPDFriction::post_force(int)
   comm_fields.add(vf[0], 3, 3);
   comm_fields.add(mass_of, 1, 1);
   comm->forward_comm(this, comm_fields.width());
+  // never-bonded neighbours, once cracks exist
+  fragments = bonds->broken_total() > 0.0 && list;
+  if (fragments) never_bonded_candidates();
   // crack faces: the rate of the sides' deformation from the predicted velocities (eq. 30b)
   col_face = bonds->find_column("face_normal");
   if (bonds->broken_total() > 0.0) {
@@ -373,6 +380,52 @@ template <int D> void FixGPDFriction::surface_normals()
     for (int c = 0; c < 3; c++) normal[i][c] = c < D ? p.a[c] : 0.0;
     normal[i][3] = p.sharpness;
   }
+}
+
+/* ----------------------------------------------------------------------
+   The never-bonded pairs of one body that can touch before the next reneighbouring: within
+   their contact distance plus the neighbour skin, of bonded types, and not within the bond
+   reach in the reference configuration (those have a bond, intact or broken). Rebuilt once
+   per reneighbouring; on an intact body the list is empty. Each particle's candidates are in
+   the order of their IDs (the same sum after a list rebuilt at a run's set-up).
+------------------------------------------------------------------------- */
+
+void FixGPDFriction::never_bonded_candidates()
+{
+  if (list_built == neighbor->lastcall) return;
+  if (list->occasional) neighbor->build_one(list);
+  list_built = neighbor->lastcall;
+  bonds->communicate_reference();    // the new ghosts' reference positions
+  const GPDSolidState solid = pair->state();
+  const gpd::SolidModel &model = pair->model();
+  const int nlocal = atom->nlocal;
+  const int dim = domain->dimension;
+  double **x = atom->x;
+  const int *type = atom->type;
+  const int *mask = atom->mask;
+  const tagint *tag = atom->tag;
+  const double skin = neighbor->skin;
+  near_first.assign(nlocal + 1, 0);
+  near.clear();
+  for (int i = 0; i < nlocal; i++) {
+    near_first[i] = (int) near.size();
+    if (!(mask[i] & groupbit) || !model.has_material(type[i])) continue;
+    const int *jlist = list->firstneigh[i];
+    const size_t start = near.size();
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!(mask[j] & groupbit) || !model.bonded(type[i], type[j])) continue;
+      const double d = dim == 2 ? gpd::fragment_contact_distance<2>(solid.measure[i], solid.measure[j])
+                                : gpd::fragment_contact_distance<3>(solid.measure[i], solid.measure[j]);
+      double rsq = 0.0;
+      for (int c = 0; c < dim; c++) rsq += (x[j][c] - x[i][c]) * (x[j][c] - x[i][c]);
+      const double reach = gpd::kTouch * d + skin;
+      if (rsq >= reach * reach || rsq == 0.0 || bonds->within_bond_reach(i, j)) continue;
+      near.push_back(j);
+    }
+    std::sort(near.begin() + start, near.end(), [&](int a, int b) { return tag[a] < tag[b]; });
+  }
+  near_first[nlocal] = (int) near.size();
 }
 
 /* ----------------------------------------------------------------------
@@ -521,6 +574,20 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
         const auto g = gpd::body_contact_geometry<D>(p_i, p_j, r);
         if (g.gap < touch && g.lateral < gpd::kLateralReach * contact_distance)
           contact(i, j, g.n, relative_velocity(i, j), contact_distance - g.gap);
+      }
+    }
+    // particles of one body that never had a bond (fragments, debris, parts brought together
+    // by large motion): the line of centres, at their mean spacing (theory §4.5); in the
+    // order of the partners' IDs
+    if (fragments) {
+      for (int c = near_first[i]; c < near_first[i + 1]; c++) {
+        const int j = near[c];
+        const Vec xij = gpd::bond_vector<D>(x[0], i, j);
+        const double rsq = xij.squaredNorm();
+        const double d = gpd::fragment_contact_distance<D>(solid.measure[i], solid.measure[j]);
+        if (!gpd::crack_faces_touch(rsq, d * d)) continue;
+        const double r = std::sqrt(rsq);
+        contact(i, j, Vec(xij / r), relative_velocity(i, j), d - r);
       }
     }
   }

@@ -57,7 +57,10 @@ class FixGPDFriction : public Fix {
 
   class PairGPDBond *pair;
   class FixGPDBonds *bonds;
-  class NeighList *list;
+  class NeighList *list;    // full list: perpetual with bodies, else occasional (built once cracks exist)
+  bigint list_built;        // the neighbour build the never-bonded candidates are from
+  bool fragments;           // never-bonded contacts are searched this step
+  std::vector<int> near_first, near;    // never-bonded candidates of each local atom (CSR)
 
   int nmax;
   double **vf;          // predicted velocity v + dt f / m of local and ghost atoms (D values)
@@ -81,6 +84,7 @@ class FixGPDFriction : public Fix {
   void grow();
   template <int D> void surface_normals();
   template <int D> void face_rates();
+  void never_bonded_candidates();
   template <int D> void apply(int pass, double &dwork, double &dstick, double &dslip);
 };
 

@@ -91,6 +91,16 @@ inline bool crack_faces_touch(double r2, double r0sq)
   return r2 < kTouch * kTouch * r0sq && r2 > 0.0;
 }
 
+// Two particles of one body that never had a bond (fragments, debris; theory §4.5) touch at
+// their mean spacing, each particle's spacing the D-th root of its measure (area in 2D, volume
+// in 3D): dx on a lattice.
+template <int D> inline double fragment_contact_distance(double measure_i, double measure_j)
+{
+  const double si = D == 2 ? std::sqrt(measure_i) : std::cbrt(measure_i);
+  const double sj = D == 2 ? std::sqrt(measure_j) : std::cbrt(measure_j);
+  return 0.5 * (si + sj);
+}
+
 // Crack and flaw faces as an interface (theory §4.4). A broken bond i-j stands for the patch
 // of crack face between its particles; the face has a unit normal N in the reference
 // configuration (a flaw's plane, or the failure plane found when the bond broke), carried to
