@@ -17,6 +17,7 @@
 #include "update.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <utility>
 #include <vector>
@@ -28,6 +29,10 @@ namespace {
 constexpr const char *STORE_ID = "GPD_BONDS";
 // restart layout version: refuse files of another layout with a message
 constexpr double RESTART_VERSION = 2.0;
+// state bit of the atoms the store has seen: set when the bonds are made and for atoms read
+// from a restart file; an atom without it appeared after the bonds were made (client flags
+// use bits 0..29)
+constexpr int SEEN_BIT = 1 << 30;
 }    // namespace
 
 FixGPDBonds::FixGPDBonds(LAMMPS *lmp, int narg, char **arg) :
@@ -40,7 +45,7 @@ FixGPDBonds::FixGPDBonds(LAMMPS *lmp, int narg, char **arg) :
 
   restart_global = 1;
   restart_peratom = 1;
-  create_attribute = 0;
+  create_attribute = 1;    // set_arrays: atoms created later start without bonds
   maxexchange_dynamic = 1;
   comm_forward = 3;
 
@@ -126,22 +131,75 @@ void FixGPDBonds::build_index()
   const int nlocal = atom->nlocal;
   index.assign((size_t) nlocal * maxbond, -1);
   if (!bonds_created) return;
+  bool missing = false;
+  tagint miss_i = 0, miss_j = 0;
   for (int i = 0; i < nlocal; i++) {
     for (int k = 0; k < npartner[i]; k++) {
       int j = atom->map(partner[i][k]);
       if (j < 0) {
-        if (intact(i, k))
-          error->one(FLERR,
-                     "pair gpd/bond: bond partner {} of atom {} is not known on this processor (the "
-                     "bond is longer than the ghost cutoff): if the run is stable, increase "
-                     "'comm_modify cutoff' or the neighbor skin; if it blew up, reduce the timestep "
-                     "(the log gives the stable step)",
-                     partner[i][k], atom->tag[i]);
+        if (intact(i, k) && !missing) {
+          missing = true;
+          miss_i = atom->tag[i];
+          miss_j = partner[i][k];
+        }
         continue;
       }
       index[(size_t) i * maxbond + k] = domain->closest_image(i, j);
     }
   }
+  report_missing_partner(missing, miss_i, miss_j, false);
+}
+
+/* ----------------------------------------------------------------------
+   collective: a rank did not find the partner of an intact bond. Atoms lost through a
+   fixed boundary are the usual cause; otherwise the bond is longer than the ghost cutoff
+   (the run blew up, or the cutoff is too short), or at a run setup the partner was deleted.
+------------------------------------------------------------------------- */
+
+void FixGPDBonds::report_missing_partner(bool missing, tagint atom_id, tagint partner_id, bool at_setup)
+{
+  int who = missing ? comm->me : comm->nprocs, first = 0;
+  MPI_Allreduce(&who, &first, 1, MPI_INT, MPI_MIN, world);
+  if (first == comm->nprocs) return;
+  bigint nlocal = atom->nlocal, count = 0;
+  MPI_Allreduce(&nlocal, &count, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (count < atom->natoms) {
+    // through a fixed boundary, or a blow-up: LAMMPS drops atoms with non-finite positions
+    int nonfinite_local = 0, nonfinite = 0;
+    double **x = atom->x, **v = atom->v;
+    for (int i = 0; i < atom->nlocal && !nonfinite_local; i++)
+      for (int d = 0; d < 3; d++)
+        if (!std::isfinite(x[i][d]) || !std::isfinite(v[i][d])) nonfinite_local = 1;
+    MPI_Allreduce(&nonfinite_local, &nonfinite, 1, MPI_INT, MPI_MAX, world);
+    bool fixed = false;
+    for (int d = 0; d < domain->dimension; d++)
+      if (domain->boundary[d][0] == 1 || domain->boundary[d][1] == 1) fixed = true;
+    if (nonfinite || !fixed)
+      error->all(FLERR,
+                 "pair gpd/bond: {} atoms were lost ({} of {} left){}: the run is unstable (it blew "
+                 "up); reduce the timestep (the log gives the stable step)",
+                 atom->natoms - count, count, atom->natoms,
+                 nonfinite ? " and atoms have non-finite positions or velocities" : "");
+    error->all(FLERR,
+               "pair gpd/bond: {} atoms were lost ({} of {} left): they left the box through a "
+               "non-periodic fixed boundary ('f') and their bonded partners lost them; use a "
+               "shrink-wrapped boundary (boundary s or m) or walls (fix wall/...) to keep the "
+               "particles in the box (if the run blew up instead, reduce the timestep)",
+               atom->natoms - count, count, atom->natoms);
+  }
+  tagint ids[2] = {atom_id, partner_id};
+  MPI_Bcast(ids, 2, MPI_LMP_TAGINT, first, world);
+  if (at_setup)
+    error->all(FLERR,
+               "pair gpd/bond: atom {} lost its bond partner {}: atoms were deleted after the bonds "
+               "were created (delete_atoms), or the partner is farther than the ghost cutoff; do not "
+               "delete bonded atoms, or increase 'comm_modify cutoff'",
+               ids[0], ids[1]);
+  error->all(FLERR,
+             "pair gpd/bond: bond partner {} of atom {} is not known on its processor (the bond is "
+             "longer than the ghost cutoff): if the run is stable, increase 'comm_modify cutoff' or "
+             "the neighbor skin; if it blew up, reduce the timestep (the log gives the stable step)",
+             ids[1], ids[0]);
 }
 
 gpd::BondTable FixGPDBonds::table() const
@@ -240,7 +298,7 @@ void FixGPDBonds::create_bonds()
       for (int d = 0; d < 3; d++) ref[i][3 * k + d] = found[i][k].d[d];
       bits[i][k] = gpd::bond_bits::kIntact;
     }
-    state[i] = changed;
+    state[i] = changed | SEEN_BIT;
   }
   bonds_created = true;
   for (int d = 0; d < 3; d++) prd0[d] = prd[d];
@@ -298,24 +356,52 @@ void FixGPDBonds::check_bonds()
       }
     }
   }
-  // the lowest rank that found a problem reports it, so every rank stops with one message
+  // a lost partner first (lost atoms are named as such), then a renumbered one; the lowest
+  // rank that found a problem reports it, so every rank stops with one message
+  report_missing_partner(bad == 1, bad_i, bad_j, true);
   int who = bad ? comm->me : comm->nprocs, first = 0;
   MPI_Allreduce(&who, &first, 1, MPI_INT, MPI_MIN, world);
-  if (first == comm->nprocs) return;
+  if (first == comm->nprocs) {
+    check_new_atoms();
+    return;
+  }
   tagint ids[2] = {bad_i, bad_j};
-  MPI_Bcast(&bad, 1, MPI_INT, first, world);
   MPI_Bcast(ids, 2, MPI_LMP_TAGINT, first, world);
-  if (bad == 1)
-    error->all(FLERR,
-               "pair gpd/bond: atom {} lost its bond partner {}: atoms were deleted after the bonds "
-               "were created (delete_atoms), or the partner is farther than the ghost cutoff; do not "
-               "delete bonded atoms, or increase 'comm_modify cutoff'",
-               ids[0], ids[1]);
   error->all(FLERR,
              "pair gpd/bond: the bond of atom {} to atom {} no longer matches the atoms it was "
              "created with: atom IDs changed after the bonds were created (delete_atoms with "
              "compress yes, reset_atoms id); keep atom IDs fixed once bonds exist",
              ids[0], ids[1]);
+}
+
+/* ----------------------------------------------------------------------
+   At a run setup after the bonds exist: atoms that appeared since (create_atoms, read_data
+   add, fix deposit) have no bonds. Atoms of types that can be bonded are reported once;
+   atoms that are unbonded because no partner is within reach were seen and are legal.
+------------------------------------------------------------------------- */
+
+void FixGPDBonds::check_new_atoms()
+{
+  const int ntypes = atom->ntypes;
+  std::vector<char> bondable(ntypes + 1, 0);
+  for (int a = 1; a <= ntypes; a++)
+    for (int b = 1; b <= ntypes; b++)
+      if (a <= bonded.ntypes() && b <= bonded.ntypes() && bonded(a, b)) bondable[a] = 1;
+  bigint mine = 0, total = 0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (state[i] & SEEN_BIT) continue;
+    if (bondable[atom->type[i]]) ++mine;
+    state[i] |= SEEN_BIT;    // reported once
+  }
+  MPI_Allreduce(&mine, &total, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (total > 0 && comm->me == 0)
+    error->warning(FLERR,
+                   "pair gpd/bond: {} atoms of bonded types appeared after the bonds were made "
+                   "(create_atoms, read_data add, fix deposit, ...): they get no virtual bonds and move "
+                   "as free particles without stress. Create all particles of the solid before the "
+                   "first run; give particles that are meant to stay unbonded a type without bonds "
+                   "(NULL material or 'pair_coeff I J none')",
+                   total);
 }
 
 /* ----------------------------------------------------------------------
@@ -533,6 +619,18 @@ void FixGPDBonds::grow_arrays(int nmax)
   grown = nmax;
 }
 
+// an atom created after the store exists (create_atoms, read_data add, fix deposit): no
+// bonds, the columns' initial values, not seen by the store
+void FixGPDBonds::set_arrays(int i)
+{
+  npartner[i] = 0;
+  state[i] = change_mask();
+  for (int d = 0; d < 3; d++) x0[i][d] = atom->x[i][d];
+  for (Column &c : columns)
+    if (!c.per_bond)
+      for (int q = 0; q < c.width; q++) c.data[i][q] = c.init;
+}
+
 void FixGPDBonds::copy_arrays(int i, int j, int)
 {
   npartner[j] = npartner[i];
@@ -628,7 +726,7 @@ void FixGPDBonds::unpack_restart(int nlocal, int nth)
   for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
   m++;
   unpack_atom(nlocal, &extra[nlocal][m]);
-  state[nlocal] |= change_mask();
+  state[nlocal] |= change_mask() | SEEN_BIT;
 }
 
 int FixGPDBonds::size_restart(int i)

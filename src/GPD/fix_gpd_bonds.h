@@ -49,6 +49,7 @@ class FixGPDBonds : public Fix {
   void write_restart(FILE *) override;
   void restart(char *) override;
   void grow_arrays(int) override;
+  void set_arrays(int) override;
   void copy_arrays(int, int, int) override;
   int pack_exchange(int, double *) override;
   int unpack_exchange(int, double *) override;
@@ -147,6 +148,8 @@ class FixGPDBonds : public Fix {
 
   void create_bonds();
   void check_bonds();
+  void check_new_atoms();
+  void report_missing_partner(bool missing, tagint atom_id, tagint partner_id, bool at_setup);
   void build_index();
   void resize_slots(int newmax);
   void allocate_column(Column &c, int nrows);

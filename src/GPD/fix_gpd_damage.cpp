@@ -71,6 +71,8 @@ FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
       options.fracture_energy = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(options.fracture_energy > 0.0))
         error->all(FLERR, "fix gpd/damage: G_f must be > 0 (got {})", arg[iarg + 1]);
+      if (!gpd::magnitude_problem(options.fracture_energy).empty())
+        error->all(FLERR, "fix gpd/damage: G_f {}", gpd::magnitude_problem(options.fracture_energy));
       iarg += 2;
     } else if (key == "contact") {
       need(1, "yes or no");
@@ -99,6 +101,19 @@ FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
       const int seed = utils::inumeric(FLERR, arg[iarg + 2], false, lmp);
       if (!(m > 0.0)) error->all(FLERR, "fix gpd/damage: Weibull modulus must be > 0");
       if (seed <= 0) error->all(FLERR, "fix gpd/damage: Weibull seed must be a positive integer");
+      const gpd::WeibullCheck wc = gpd::check_weibull_modulus(m);
+      if (wc == gpd::WeibullCheck::Error)
+        error->all(FLERR,
+                   "fix gpd/damage: Weibull modulus {} is below {}: {:.0f} % of the bonds would get under "
+                   "1 % of the mean strength and break at the first load; give m >= {} (rock: about 2 to 20)",
+                   arg[iarg + 1], gpd::kWeibullErrorBelow, 100.0 * gpd::weibull_fraction_below(m, 0.01),
+                   gpd::kWeibullWarnBelow);
+      if (wc == gpd::WeibullCheck::Warn && comm->me == 0)
+        error->warning(FLERR,
+                       "fix gpd/damage: Weibull modulus {} is below {}: the bond strengths scatter more than "
+                       "their mean ({:.1f} % of the bonds are under 1 % of the mean strength and break at "
+                       "the first load); rock is about 2 to 20",
+                       arg[iarg + 1], gpd::kWeibullWarnBelow, 100.0 * gpd::weibull_fraction_below(m, 0.01));
       heterogeneity = gpd::StrengthHeterogeneity(m, (std::uint64_t) seed);
       iarg += 3;
     } else if (key == "flaw") {

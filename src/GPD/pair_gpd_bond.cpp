@@ -21,10 +21,12 @@
 #include "update.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <dlfcn.h>
 #include <fstream>
 #include <sstream>
+#include <sys/stat.h>
 
 using namespace LAMMPS_NS;
 
@@ -43,11 +45,19 @@ std::string plugin_directory()
   return "";
 }
 
-bool file_exists(const std::string &path)
+// What a path that exists but is not a regular file is, for the message.
+const char *file_kind(mode_t mode)
 {
-  std::ifstream in(path);
-  return in.good();
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
 }
+
+// a material file is a few kB; anything this large is not one
+constexpr long long MAX_MATERIAL_FILE_BYTES = 16LL << 20;
 
 }    // namespace
 
@@ -55,8 +65,8 @@ bool file_exists(const std::string &path)
 
 PairGPDBond::PairGPDBond(LAMMPS *lmp) :
     Pair(lmp), bonds(nullptr), col_correction(-1), col_stiffness(-1), stale_mask(0), fragment_mask(0),
-    dt_stable(0.0), state_ready(false), nmax(0), defgrad(nullptr), astress(nullptr), fragment(nullptr),
-    measure(nullptr), cache_stamp(-1), cache_nlocal(-1)
+    dt_stable(0.0), state_ready(false), bonds_made(false), masses_checked(false), restart_h(0.0), nmax(0),
+    defgrad(nullptr), astress(nullptr), fragment(nullptr), measure(nullptr), cache_stamp(-1), cache_nlocal(-1)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -101,10 +111,29 @@ void PairGPDBond::allocate()
 
 void PairGPDBond::settings(int narg, char **arg)
 {
+  // the bonds, their reference vectors and the per-atom corrections belong to the settings
+  // they were made with; they cannot be made again from the deformed state
+  const FixGPDBonds *store = FixGPDBonds::find(lmp);
+  if ((store && store->created()) || bonds_made)
+    error->all(FLERR,
+               "pair_style gpd/bond: the virtual bonds exist already (made at the first run); a new "
+               "pair_style gpd/bond cannot re-make them from the deformed state. To change h or "
+               "another setting, start again from the undeformed input (clear); to continue with "
+               "the same settings, leave the pair_style line out (or write_restart and "
+               "read_restart)");
   if (narg < 1) error->all(FLERR, "Illegal pair_style gpd/bond command: give the smoothing length h");
-  params.h = utils::numeric(FLERR, arg[0], false, lmp);
-  if (!(params.h > 0.0))
+  gpd::SolidSettings given;
+  given.h = utils::numeric(FLERR, arg[0], false, lmp);
+  if (!(given.h > 0.0))
     error->all(FLERR, "pair_style gpd/bond: smoothing length h must be > 0 (got {}); bonds reach 2h", arg[0]);
+  if (!gpd::magnitude_problem(given.h).empty())
+    error->all(FLERR, "pair_style gpd/bond: smoothing length h {}", gpd::magnitude_problem(given.h));
+  if (restart_h > 0.0 && given.h != restart_h)
+    error->all(FLERR,
+               "pair_style gpd/bond: h = {} differs from h = {} of the restart file, with which the "
+               "bonds were made; give h = {} or leave the pair_style line out after read_restart",
+               arg[0], restart_h, restart_h);
+  params = given;
 
   int iarg = 1;
   while (iarg < narg) {
@@ -124,14 +153,16 @@ void PairGPDBond::settings(int narg, char **arg)
     } else if (key == "thickness") {
       params.thickness = utils::numeric(FLERR, val, false, lmp);
       if (!(params.thickness > 0.0)) error->all(FLERR, "pair_style gpd/bond: thickness must be > 0 (got {})", val);
+      if (!gpd::magnitude_problem(params.thickness).empty())
+        error->all(FLERR, "pair_style gpd/bond: thickness {}", gpd::magnitude_problem(params.thickness));
     } else if (key == "hourglass") {
       params.c_hourglass = utils::numeric(FLERR, val, false, lmp);
-      if (!(params.c_hourglass >= 0.0))
-        error->all(FLERR, "pair_style gpd/bond: hourglass coefficient must be >= 0 (got {})", val);
+      if (!(params.c_hourglass >= 0.0 && params.c_hourglass <= gpd::kMaxMagnitude))
+        error->all(FLERR, "pair_style gpd/bond: hourglass coefficient must be >= 0 and finite (got {})", val);
     } else if (key == "viscosity") {
       params.alpha_viscosity = utils::numeric(FLERR, val, false, lmp);
-      if (!(params.alpha_viscosity >= 0.0))
-        error->all(FLERR, "pair_style gpd/bond: viscosity coefficient must be >= 0 (got {})", val);
+      if (!(params.alpha_viscosity >= 0.0 && params.alpha_viscosity <= gpd::kMaxMagnitude))
+        error->all(FLERR, "pair_style gpd/bond: viscosity coefficient must be >= 0 and finite (got {})", val);
     } else if (key == "safety") {
       params.dt_safety = utils::numeric(FLERR, val, false, lmp);
       if (!(params.dt_safety > 0.0 && params.dt_safety <= 1.0))
@@ -182,38 +213,11 @@ void PairGPDBond::coeff(int narg, char **arg)
                "that is not a GPD particle), got {}",
                arg[2], ntypes, narg - 3);
 
-  // rank 0 finds and reads the file; all ranks parse the same text
+  // rank 0 finds and reads the file and checks its bytes and units; all ranks parse the same
+  // text
   const std::string file = arg[2];
   std::string problem, text, where;
-  if (comm->me == 0) {
-    where = utils::get_potential_file_path(file);
-    if (where.empty()) {
-      const std::string dir = plugin_directory();
-      if (!dir.empty() && file_exists(dir + "/potentials/" + file)) where = dir + "/potentials/" + file;
-    }
-    if (where.empty()) {
-      problem = fmt::format("pair_coeff: cannot find material file '{}': looked in the current "
-                            "directory, $LAMMPS_POTENTIALS and the package's potentials/ directory; "
-                            "give a correct path",
-                            file);
-    } else {
-      const std::string units = utils::get_potential_units(where, "gpd/bond material");
-      if (units.empty())
-        problem = fmt::format("pair_coeff: material file '{}' has no 'UNITS:' tag in its first line; "
-                              "add e.g. '# DATE: ... UNITS: si' as line 1",
-                              where);
-      else if (units != update->unit_style)
-        problem = fmt::format("pair_coeff: material file '{}' is written in '{}' units but the input "
-                              "uses 'units {}'; use a file in {} units or change the units command",
-                              where, units, update->unit_style, update->unit_style);
-      else {
-        std::ifstream in(where);
-        std::stringstream all;
-        all << in.rdbuf();
-        text = all.str();
-      }
-    }
-  }
+  if (comm->me == 0) problem = read_material_file(file, where, text);
   int len = (int) problem.size();
   MPI_Bcast(&len, 1, MPI_INT, 0, world);
   problem.resize(len);
@@ -224,22 +228,12 @@ void PairGPDBond::coeff(int narg, char **arg)
   text.resize(len);
   MPI_Bcast(&text[0], len, MPI_CHAR, 0, world);
 
+  std::vector<std::string> lines;
+  int bad_line = 0;
   std::vector<gpd::Material> library;
-  std::istringstream lines(text);
-  std::string line;
-  int lineno = 0;
-  while (std::getline(lines, line)) {
-    ++lineno;
-    const auto words = gpd::split_material_line(line);
-    if (words.empty()) continue;
-    gpd::Material m;
-    const std::string msg = gpd::parse_material_words(words, m);
-    if (!msg.empty()) error->all(FLERR, "pair_coeff: material file '{}' line {}: {}", file, lineno, msg);
-    for (const auto &other : library)
-      if (other.name == m.name)
-        error->all(FLERR, "pair_coeff: material file '{}' defines '{}' twice", file, m.name);
-    library.push_back(m);
-  }
+  problem = gpd::split_material_text(text, lines, bad_line);    // checked on rank 0 already
+  if (problem.empty()) problem = gpd::parse_material_lines(lines, library, bad_line);
+  if (!problem.empty()) error->all(FLERR, "pair_coeff: material file '{}' line {}: {}", file, bad_line, problem);
 
   materials.clear();
   material_index.assign(ntypes + 1, -1);
@@ -252,6 +246,7 @@ void PairGPDBond::coeff(int narg, char **arg)
     if (found < 0) {
       std::string known;
       for (const auto &m : library) known += (known.empty() ? "" : ", ") + m.name;
+      if (known.empty()) known = "no material (only comments and blank lines)";
       error->all(FLERR, "pair_coeff: material '{}' (atom type {}) is not in '{}'; it defines: {}", name, t,
                  file, known);
     }
@@ -271,6 +266,64 @@ void PairGPDBond::coeff(int narg, char **arg)
       setflag[i][j] = 1;
       bond_flags(i, j) = (material_index[i] >= 0 && material_index[j] >= 0) ? 1 : 0;
     }
+}
+
+/* ----------------------------------------------------------------------
+   rank 0: find the material file (as given, $LAMMPS_POTENTIALS, the plugin's potentials/),
+   make sure it is a regular file before opening it (a FIFO or /dev/zero would block or
+   never end), read it and check its bytes and its UNITS: tag. Returns "" or the message.
+------------------------------------------------------------------------- */
+
+std::string PairGPDBond::read_material_file(const std::string &file, std::string &where, std::string &text)
+{
+  std::vector<std::string> candidates = {file};
+  if (const char *env = std::getenv("LAMMPS_POTENTIALS"))
+    if (*env) candidates.push_back(platform::path_join(env, platform::path_basename(file)));
+  const std::string dir = plugin_directory();
+  if (!dir.empty()) candidates.push_back(dir + "/potentials/" + file);
+
+  where.clear();
+  struct stat st;
+  for (const std::string &c : candidates) {
+    if (stat(c.c_str(), &st) != 0) continue;
+    if (!S_ISREG(st.st_mode))
+      return fmt::format("pair_coeff: material file '{}' is {}; it must be a regular text file: give the "
+                         "path of a material file (doc: GPD material file)",
+                         c, file_kind(st.st_mode));
+    where = c;
+    break;
+  }
+  if (where.empty())
+    return fmt::format("pair_coeff: cannot find material file '{}': looked in the current directory, "
+                       "$LAMMPS_POTENTIALS and the package's potentials/ directory; give a correct path",
+                       file);
+  if ((long long) st.st_size > MAX_MATERIAL_FILE_BYTES)
+    return fmt::format("pair_coeff: material file '{}' has {} bytes, more than a material file can have "
+                       "({} MiB); it must be a regular text file with one line per material",
+                       where, (long long) st.st_size, MAX_MATERIAL_FILE_BYTES >> 20);
+  std::ifstream in(where, std::ios::binary);
+  if (!in.good())
+    return fmt::format("pair_coeff: material file '{}' cannot be opened for reading ({}); check its "
+                       "permissions",
+                       where, utils::getsyserror());
+  std::stringstream all;
+  all << in.rdbuf();
+  text = all.str();
+
+  std::vector<std::string> lines;
+  int bad_line = 0;
+  const std::string bytes = gpd::split_material_text(text, lines, bad_line);
+  if (!bytes.empty()) return fmt::format("pair_coeff: material file '{}' line {}: {}", where, bad_line, bytes);
+  const std::string units = lines.empty() ? "" : gpd::material_units_tag(lines[0]);
+  if (units.empty())
+    return fmt::format("pair_coeff: material file '{}' has no 'UNITS:' tag in its first line; add e.g. "
+                       "'# DATE: ... UNITS: si' as line 1",
+                       where);
+  if (units != update->unit_style)
+    return fmt::format("pair_coeff: material file '{}' is written in '{}' units but the input uses "
+                       "'units {}'; use a file in {} units or change the units command",
+                       where, units, update->unit_style, update->unit_style);
+  return "";
 }
 
 /* ---------------------------------------------------------------------- */
@@ -295,7 +348,14 @@ void PairGPDBond::init_style()
   solid = std::make_unique<gpd::SolidModel>(params, domain->dimension, materials, material_index, bond_flags);
 
   // the bond store: bonds join the type pairs of the model closer than 2h; the pair keeps
-  // L_i and g_i there (they migrate with the atoms) and is told when an atom's bonds change
+  // L_i and g_i there (they migrate with the atoms) and is told when an atom's bonds change.
+  // Once this pair has run with bonds, a new store would make them again from the deformed
+  // positions: refuse.
+  if (bonds_made && !FixGPDBonds::find(lmp))
+    error->all(FLERR,
+               "pair gpd/bond: the bond store GPD_BONDS was deleted (unfix); bonds cannot be re-made "
+               "from the deformed state: remove the 'unfix GPD_BONDS' line (the store is internal), "
+               "or start again from the undeformed input (clear)");
   bonds = FixGPDBonds::instance(lmp);
   gpd::TypePairTable<int> bonded(atom->ntypes, 0);
   for (int a = 1; a <= atom->ntypes; a++)
@@ -326,6 +386,12 @@ double PairGPDBond::init_one(int i, int j)
 
 void PairGPDBond::setup()
 {
+  if (bonds && bonds->created()) {
+    bonds_made = true;
+    if (!masses_checked) check_masses();
+    masses_checked = true;
+  }
+
   double vmax_local = 0.0;
   double **v = atom->v;
   for (int i = 0; i < atom->nlocal; i++)
@@ -345,7 +411,63 @@ void PairGPDBond::setup()
                    update->dt, dt_stable);
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   first setup with bonds: every bonded particle's mass must match its material and the
+   spacing (its nearest bond) within gpd::kMassFactor; a mass for the wrong dimension or
+   the default mass of atom_style sphere would otherwise run into a non-finite F
+------------------------------------------------------------------------- */
+
+void PairGPDBond::check_masses()
+{
+  const int dim = domain->dimension;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  bigint nbad_local = 0;
+  tagint first = MAXTAGINT;
+  double info[4] = {0.0, 0.0, 0.0, 0.0};    // mass, lattice mass, spacing, type
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!solid->has_material(type[i]) || bonds->bonds_of(i) == 0) continue;
+    double d2 = 0.0;
+    for (int k = 0; k < bonds->bonds_of(i); k++) {
+      const double *r = bonds->reference_vector(i, k);
+      const double l2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+      if (k == 0 || l2 < d2) d2 = l2;
+    }
+    const double spacing = std::sqrt(d2);
+    const double expected = solid->lattice_mass(type[i], spacing);
+    if (gpd::mass_matches_spacing(mass_of(i), expected)) continue;
+    ++nbad_local;
+    if (tag[i] < first) {
+      first = tag[i];
+      info[0] = mass_of(i);
+      info[1] = expected;
+      info[2] = spacing;
+      info[3] = type[i];
+    }
+  }
+  bigint nbad = 0;
+  MPI_Allreduce(&nbad_local, &nbad, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (nbad == 0) return;
+  tagint lowest = 0;
+  MPI_Allreduce(&first, &lowest, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+  int owner_local = first == lowest ? comm->me : comm->nprocs, owner = 0;
+  MPI_Allreduce(&owner_local, &owner, 1, MPI_INT, MPI_MIN, world);
+  MPI_Bcast(info, 4, MPI_DOUBLE, owner, world);
+  const int t = (int) info[3];
+  const gpd::Material *m = solid->material_of_type(t);
+  const std::string formula =
+      dim == 2 ? fmt::format("density {:.6g} x spacing^2 {:.6g}^2 x thickness {:.6g}", m->density, info[2],
+                             params.thickness)
+               : fmt::format("density {:.6g} x spacing^3 {:.6g}^3", m->density, info[2]);
+  error->all(FLERR,
+             "pair gpd/bond: atom {} (type {}) has mass {:.6g}, but its material and spacing give {} = "
+             "{:.6g} (off by a factor {:.3g}; {} bonded atoms are off by more than a factor {}). The "
+             "particle volume is mass / density{}: set the mass to density x the particle's {} "
+             "(e.g. 'mass {} {:.6g}', or 'set type {} mass ...' for per-atom masses{})",
+             lowest, t, info[0], formula, info[1], info[1] > 0.0 ? info[0] / info[1] : 0.0, nbad,
+             gpd::kMassFactor, dim == 2 ? " / thickness" : "", dim == 2 ? "area x thickness" : "volume", t,
+             info[1], t, dim == 2 ? "; in 2D it is rho dx^2 t, not rho dx^3" : "");
+}
 
 double PairGPDBond::mass_of(int i) const
 {
@@ -620,6 +742,7 @@ void PairGPDBond::read_restart_settings(FILE *fp)
     for (int k = 1; k < 5; k++) utils::sfread(FLERR, vals[k], sizeof(double), 1, fp, nullptr, error);
   }
   for (double *p : vals) MPI_Bcast(p, 1, MPI_DOUBLE, 0, world);
+  restart_h = params.h;
   MPI_Bcast(&kt, 1, MPI_INT, 0, world);
   MPI_Bcast(&pm, 1, MPI_INT, 0, world);
   params.kernel = kt == 0 ? gpd::KernelType::CubicSpline : gpd::KernelType::WendlandC2;

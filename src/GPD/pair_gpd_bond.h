@@ -87,6 +87,9 @@ class PairGPDBond : public Pair {
   int stale_mask, fragment_mask;        // the store's per-atom flags
   double dt_stable;
   bool state_ready;
+  bool bonds_made;       // this pair has run with created bonds (unfix GPD_BONDS is then an error)
+  bool masses_checked;   // the particle masses were compared with the spacing (first setup)
+  double restart_h;      // h read from a restart file, 0 if none
 
   // per-atom work arrays (local + ghost)
   int nmax;
@@ -108,6 +111,8 @@ class PairGPDBond : public Pair {
   template <int D> void compute_dim();
   template <int D> void tally_bond_virial(int i, const gpd::Vec<D> &xij, const gpd::Vec<D> &fij);
   double mass_of(int i) const;
+  void check_masses();
+  std::string read_material_file(const std::string &file, std::string &where, std::string &text);
 };
 
 }    // namespace LAMMPS_NS

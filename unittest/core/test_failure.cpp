@@ -270,6 +270,32 @@ TEST(BondFailure, WeibullFactorHasUnitMean)
   EXPECT_GT(gpd::WeibullScale(6.0)(0.1), gpd::WeibullScale(6.0)(0.9));
 }
 
+// Issue 11: a modulus so small that most bonds get almost no strength is refused, one
+// below 1 is warned about; the fractions in the messages follow the distribution
+TEST(BondFailure, WeibullModulusBounds)
+{
+  EXPECT_EQ(gpd::check_weibull_modulus(6.0), gpd::WeibullCheck::Ok);
+  EXPECT_EQ(gpd::check_weibull_modulus(1.0), gpd::WeibullCheck::Ok);
+  EXPECT_EQ(gpd::check_weibull_modulus(0.99), gpd::WeibullCheck::Warn);
+  EXPECT_EQ(gpd::check_weibull_modulus(0.5), gpd::WeibullCheck::Warn);
+  EXPECT_EQ(gpd::check_weibull_modulus(0.49), gpd::WeibullCheck::Error);
+  EXPECT_EQ(gpd::check_weibull_modulus(0.01), gpd::WeibullCheck::Error);
+  EXPECT_EQ(gpd::check_weibull_modulus(1e-300), gpd::WeibullCheck::Error);
+  EXPECT_EQ(gpd::check_weibull_modulus(std::nan("")), gpd::WeibullCheck::Error);
+  // 1 - exp(-(0.01 Gamma(1 + 1/m))^m): m = 1 -> 1 - exp(-0.01), m = 0.5 -> 1 - exp(-sqrt(0.02))
+  EXPECT_NEAR(gpd::weibull_fraction_below(1.0, 0.01), 1.0 - std::exp(-0.01), 1e-15);
+  EXPECT_NEAR(gpd::weibull_fraction_below(0.5, 0.01), 1.0 - std::exp(-std::sqrt(0.02)), 1e-14);
+  EXPECT_GT(gpd::weibull_fraction_below(0.01, 0.01), 0.999);
+  EXPECT_LT(gpd::weibull_fraction_below(6.0, 0.01), 1e-10);
+  // against the sampled factors at m = 0.5
+  const gpd::WeibullScale w(0.5);
+  int below = 0;
+  const int n = 100000;
+  for (int k = 0; k < n; ++k)
+    if (w(gpd::pair_uniform(99, k + 1, k + 2)) < 0.01) ++below;
+  EXPECT_NEAR((double) below / n, gpd::weibull_fraction_below(0.5, 0.01), 0.005);
+}
+
 // ---- flaw geometry ------------------------------------------------------------------
 
 TEST(BondFailure, SegmentCrossesSegment2d)

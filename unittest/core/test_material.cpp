@@ -120,17 +120,21 @@ TEST(Material, ValidateAcceptsGoodAndBoundaryValues)
 {
   EXPECT_EQ(gpd::validate_material(good()), "");
   Material m = good();
-  m.hb.s = 0.0;
+  m.hb.s = 1e-6;    // a very poor rock mass: small but positive
   EXPECT_EQ(gpd::validate_material(m), "");
   m.hb.s = 1.0;
   m.hb.a = 0.65;
   EXPECT_EQ(gpd::validate_material(m), "");
   m.hb.a = 0.5;
-  m.poisson = 0.0;
+  m.poisson = 1e-3;
   EXPECT_EQ(gpd::validate_material(m), "");
   m.poisson = 0.499;
   EXPECT_EQ(gpd::validate_material(m), "");
-  m.poisson = -0.5;
+  m = good();
+  m.density = gpd::kMinMagnitude;
+  m.youngs = gpd::kMaxMagnitude;
+  m.sigma_t = 1e6;
+  m.fracture_energy = 1e-3;
   EXPECT_EQ(gpd::validate_material(m), "");
 }
 
@@ -158,6 +162,18 @@ TEST(Material, ValidateRejectsBadValues)
       {[](Material &m) { m.density = -1.0; }, "density"},
       {[](Material &m) { m.sigma_t = -1.0; }, "sigma_t"},
       {[](Material &m) { m.fracture_energy = -1.0; }, "G_f"},
+      // issue 11: values that were taken although outside the documented ranges
+      {[](Material &m) { m.poisson = 0.0; }, "nu must lie in (0, 0.5)"},
+      {[](Material &m) { m.poisson = -0.9; }, "nu must lie in (0, 0.5)"},
+      {[](Material &m) { m.hb.s = 0.0; }, "s = 0 means zero tensile"},
+      {[](Material &m) { m.youngs = 1e-320; }, "E must lie between 1e-100 and 1e+100"},
+      {[](Material &m) { m.youngs = 1e300; }, "E must lie between"},
+      {[](Material &m) { m.density = 1e-200; }, "density must lie between"},
+      {[](Material &m) { m.hb.sigma_c = 1e101; }, "sigma_c must lie between"},
+      {[](Material &m) { m.hb.m_b = 1e-101; }, "m_b must lie between"},
+      {[](Material &m) { m.sigma_t = 1e-150; }, "sigma_t must lie between"},
+      {[](Material &m) { m.fracture_energy = 1e120; }, "G_f must lie between"},
+      {[](Material &m) { m.youngs = std::nan(""); }, "Young"},
   };
   for (const Bad &b : bad) {
     Material m = good();
@@ -196,6 +212,124 @@ TEST(Material, DerivedConstantsMatchHandFormulas)
   EXPECT_DOUBLE_EQ(m.tensile_strength(), 0.2 * 150e6 / 12.0);
   m.sigma_t = 3e6;
   EXPECT_DOUBLE_EQ(m.tensile_strength(), 3e6);
+}
+
+// ---- numbers: decimal notation only, finite, no underflow (issue 11) -------------------
+
+TEST(Material, ParseDecimalAcceptsPlainNumbers)
+{
+  double v = 0.0;
+  for (const char *w : {"2650", "0.25", "-3", "+4.5", "6.9e6", "6.9E+06", ".5", "5.", "1e-300", "0"}) {
+    EXPECT_EQ(gpd::parse_decimal(w, v), "") << w;
+    EXPECT_EQ(v, std::strtod(w, nullptr)) << w;
+  }
+}
+
+TEST(Material, ParseDecimalRefusesHexInfNanAndJunk)
+{
+  double v = 0.0;
+  for (const char *w : {"0x1p3", "0X10", "inf", "-inf", "infinity", "nan", "NAN(1)", "1e", "e5", ".", "+",
+                        "1.2.3", "1e5x", " 1", "1,5", "1e+", "--1"})
+    EXPECT_EQ(gpd::parse_decimal(w, v), "not a decimal number") << w;
+  EXPECT_EQ(gpd::parse_decimal("", v), "empty");
+  EXPECT_EQ(gpd::parse_decimal("1e400", v), "too large for a double");
+  EXPECT_NE(gpd::parse_decimal("1e-320", v).find("too small"), std::string::npos);    // subnormal
+  EXPECT_NE(gpd::parse_decimal("1e-400", v).find("too small"), std::string::npos);    // underflows to 0
+}
+
+TEST(Material, ParseNamesHexFloatsAndRefusesZeroSigmaTAndGf)
+{
+  Material m;
+  std::string msg = gpd::parse_material_words(words("granite 2650 0x1p3 0.25 200e6 25 1 0.5"), m);
+  EXPECT_TRUE(contains(msg, "field E is not a number: '0x1p3' (not a decimal number")) << msg;
+  msg = gpd::parse_material_words(words("granite 2650 50e9 nan 200e6 25 1 0.5"), m);
+  EXPECT_TRUE(contains(msg, "field nu is not a number: 'nan' (not a decimal number")) << msg;
+  msg = gpd::parse_material_words(words("granite 2650 50e9 0.25 inf 25 1 0.5"), m);
+  EXPECT_TRUE(contains(msg, "field sigma_c")) << msg;
+  msg = gpd::parse_material_words(words("granite 2650 1e-320 0.25 200e6 25 1 0.5"), m);
+  EXPECT_TRUE(contains(msg, "field E") && contains(msg, "too small")) << msg;
+  msg = gpd::parse_material_words(words("granite 2650 50e9 0.25 200e6 25 1 0.5 0"), m);
+  EXPECT_TRUE(contains(msg, "sigma_t must be > 0 (got 0); write '-'")) << msg;
+  msg = gpd::parse_material_words(words("granite 2650 50e9 0.25 200e6 25 1 0.5 - 0"), m);
+  EXPECT_TRUE(contains(msg, "G_f must be > 0 (got 0); leave the column out")) << msg;
+  msg = gpd::parse_material_words(words("granite 2650 50e9 0.25 200e6 25 0 0.5"), m);
+  EXPECT_TRUE(contains(msg, "Hoek-Brown s must lie in (0, 1]")) << msg;
+}
+
+TEST(Material, MagnitudeRange)
+{
+  EXPECT_EQ(gpd::magnitude_problem(1.0), "");
+  EXPECT_EQ(gpd::magnitude_problem(1e-100), "");
+  EXPECT_EQ(gpd::magnitude_problem(1e100), "");
+  EXPECT_TRUE(contains(gpd::magnitude_problem(1e308), "must lie between 1e-100 and 1e+100 (got 1e+308)"));
+  EXPECT_FALSE(gpd::magnitude_problem(0.0).empty());
+  EXPECT_FALSE(gpd::magnitude_problem(-1.0).empty());
+  EXPECT_FALSE(gpd::magnitude_problem(std::nan("")).empty());
+  EXPECT_FALSE(gpd::magnitude_problem(HUGE_VAL).empty());
+}
+
+// ---- the bytes of a file: BOM, line ends, NUL and control characters (issue 11) ---------
+
+TEST(Material, SplitTextSkipsBomAndAcceptsCrLf)
+{
+  std::vector<std::string> lines;
+  int bad = -1;
+  const std::string text = "\xEF\xBB\xBF# DATE: x UNITS: si\r\n" "granite 2650 50e9 0.25 200e6 25 1 0.5\r\n\r\n";
+  ASSERT_EQ(gpd::split_material_text(text, lines, bad), "");
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0], "# DATE: x UNITS: si");
+  EXPECT_EQ(lines[1], "granite 2650 50e9 0.25 200e6 25 1 0.5");
+  EXPECT_EQ(gpd::material_units_tag(lines[0]), "si");
+  std::vector<Material> mats;
+  ASSERT_EQ(gpd::parse_material_lines(lines, mats, bad), "");
+  ASSERT_EQ(mats.size(), 1u);
+  EXPECT_EQ(mats[0].name, "granite");
+  // the last line needs no line end; tabs and form feeds are white space
+  ASSERT_EQ(gpd::split_material_text("a\tb\nc\f", lines, bad), "");
+  EXPECT_EQ(lines, (std::vector<std::string>{"a\tb", "c\f"}));
+  ASSERT_EQ(gpd::split_material_text("", lines, bad), "");
+  EXPECT_TRUE(lines.empty());
+}
+
+TEST(Material, SplitTextRefusesCrOnlyNulAndControlCharactersNamingTheLine)
+{
+  std::vector<std::string> lines;
+  int bad = 0;
+  std::string msg = gpd::split_material_text("# UNITS: si\rgranite 1 2 3\r", lines, bad);
+  EXPECT_TRUE(contains(msg, "carriage return")) << msg;
+  EXPECT_EQ(bad, 1);
+  msg = gpd::split_material_text(std::string("# UNITS: si\ngran\0ite 2650\n", 26), lines, bad);
+  EXPECT_TRUE(contains(msg, "NUL byte")) << msg;
+  EXPECT_EQ(bad, 2);
+  msg = gpd::split_material_text("# UNITS: si\n\ngranite\x1b 2650\n", lines, bad);
+  EXPECT_TRUE(contains(msg, "control character 0x1b")) << msg;
+  EXPECT_EQ(bad, 3);
+  msg = gpd::split_material_text("\x7f", lines, bad);
+  EXPECT_TRUE(contains(msg, "0x7f")) << msg;
+}
+
+TEST(Material, UnitsTag)
+{
+  EXPECT_EQ(gpd::material_units_tag("# DATE: 2026-12-13 UNITS: si CONTRIBUTOR: x"), "si");
+  EXPECT_EQ(gpd::material_units_tag("# UNITS: metal"), "metal");
+  EXPECT_EQ(gpd::material_units_tag("# UNITS:"), "");
+  EXPECT_EQ(gpd::material_units_tag("# no tag"), "");
+  EXPECT_EQ(gpd::material_units_tag("\xEF\xBB\xBF# UNITS: si"), "si");    // a BOM is a word of its own here
+}
+
+TEST(Material, ParseLinesNamesTheLineAndDuplicates)
+{
+  std::vector<Material> mats;
+  int bad = 0;
+  const std::vector<std::string> lines = {"# UNITS: si", "", "granite 2650 50e9 0.25 200e6 25 1 0.5 # ok",
+                                          "marble 2700 50e9 0.25 85e6 9 1 0.5", "granite 2650 50e9 0.25 200e6 25 1 0.5"};
+  std::string msg = gpd::parse_material_lines(lines, mats, bad);
+  EXPECT_TRUE(contains(msg, "defines 'granite' twice (lines 3 and 5)")) << msg;
+  EXPECT_EQ(bad, 5);
+  const std::vector<std::string> broken = {"# UNITS: si", "granite 2650 50e9 0.6 200e6 25 1 0.5"};
+  msg = gpd::parse_material_lines(broken, mats, bad);
+  EXPECT_TRUE(contains(msg, "Poisson")) << msg;
+  EXPECT_EQ(bad, 2);
 }
 
 #ifdef GPD_POTENTIALS_DIR

@@ -70,3 +70,30 @@ TEST(SolidModel, MeasureVolumeBondedAndSymmetricBondTerms)
   EXPECT_NEAR(sig(0, 0), (lam + 2.0 * mu) * 1e-7, 1e-6 * (lam + 2.0 * mu) * 1e-7);
   EXPECT_NEAR(sig(2, 2), lam * 1e-7, 1e-6 * lam * 1e-7);
 }
+
+// Issue 11: the mass check of the first run compares a particle's mass with the lattice
+// mass of its spacing (rho d^2 t in 2D, rho d^3 in 3D) within a factor 3
+TEST(SolidModel, LatticeMassAndMassCheck)
+{
+  gpd::SolidSettings s;
+  s.h = 1.5e-3;
+  s.thickness = 0.02;
+  gpd::TypePairTable<int> bonded(2, 1);
+  const gpd::SolidModel m2(s, 2, {rock("a", 2500, 50e9, 0.2)}, {-1, 0, -1}, bonded);
+  EXPECT_NEAR(m2.lattice_mass(1, 1e-3), 2500.0 * 1e-6 * 0.02, 1e-18);
+  EXPECT_EQ(m2.lattice_mass(2, 1e-3), 0.0);    // NULL type
+  s.thickness = 1.0;
+  const gpd::SolidModel m3(s, 3, {rock("a", 2500, 50e9, 0.2)}, {-1, 0, -1}, bonded);
+  EXPECT_NEAR(m3.lattice_mass(1, 1e-3), 2500.0 * 1e-9, 1e-21);
+  const double lat = 2.5e-6;
+  EXPECT_TRUE(gpd::mass_matches_spacing(lat, lat));
+  EXPECT_TRUE(gpd::mass_matches_spacing(0.707 * lat, lat));     // fcc: d^3 / sqrt(2)
+  EXPECT_TRUE(gpd::mass_matches_spacing(2.9 * lat, lat));
+  EXPECT_TRUE(gpd::mass_matches_spacing(lat / 2.9, lat));
+  EXPECT_FALSE(gpd::mass_matches_spacing(100.0 * lat, lat));    // 100 x the mass
+  EXPECT_FALSE(gpd::mass_matches_spacing(lat / 3.1, lat));
+  EXPECT_FALSE(gpd::mass_matches_spacing(2500.0 * 1e-9, 2500.0 * 1e-6));    // rho dx^3 in 2D
+  EXPECT_FALSE(gpd::mass_matches_spacing(0.0, lat));
+  EXPECT_FALSE(gpd::mass_matches_spacing(lat, 0.0));
+  EXPECT_FALSE(gpd::mass_matches_spacing(std::nan(""), lat));
+}

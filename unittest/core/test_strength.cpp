@@ -75,11 +75,26 @@ TEST(Strength, ProblemsSayWhatIsWrong)
   EXPECT_TRUE(gpd::make_strength(granite(), ov, any, st).ok());
   ov.a = 1.2;
   EXPECT_EQ(gpd::make_strength(granite(), ov, any, st).subject, "a");
+  // s = 0: zero tensile and uniaxial compressive strength, refused with the reason (issue 11),
+  // whether or not a tensile strength is given
   ov = gpd::StrengthOverrides();
   ov.s = 0.0;
   gpd::Material m = granite();
   m.sigma_t = 0.0;
-  EXPECT_EQ(gpd::make_strength(m, ov, gpd::StrengthOptions(), st).subject, "tensile strength");
+  p = gpd::make_strength(m, ov, gpd::StrengthOptions(), st);
+  EXPECT_EQ(p.subject, "s");
+  EXPECT_NE(p.predicate.find("every bond that is not confined breaks at once"), std::string::npos) << p.predicate;
+  m.sigma_t = 5e6;
+  EXPECT_EQ(gpd::make_strength(m, ov, gpd::StrengthOptions(), st).subject, "s");
+  // the magnitude bound of the material file holds for the overrides
+  ov = gpd::StrengthOverrides();
+  ov.sigma_c = 1e-320;
+  p = gpd::make_strength(granite(), ov, gpd::StrengthOptions(), st);
+  EXPECT_EQ(p.subject, "sigma_c");
+  EXPECT_NE(p.predicate.find("must lie between 1e-100 and 1e+100"), std::string::npos) << p.predicate;
+  ov = gpd::StrengthOverrides();
+  ov.sigma_t = 1e200;
+  EXPECT_EQ(gpd::make_strength(granite(), ov, gpd::StrengthOptions(), st).subject, "sigma_t");
   m = granite();
   m.fracture_energy = 0.0;
   gpd::StrengthOptions soft;

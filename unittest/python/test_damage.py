@@ -618,7 +618,7 @@ def test_error_sigma_c_not_positive(make_lmp, value):
 @pytest.mark.parametrize("value", ["1.5", "-0.1", "-2"])
 def test_error_s_outside_unit_interval(make_lmp, value):
     expect_error(make_lmp, small() + gpd_pair() + f"fix d all gpd/damage s {value}\nrun 0\n",
-                 r"s of type 1 must lie in \[0, 1\]")
+                 r"s of type 1 must lie in \(0, 1\]")
 
 
 @pytest.mark.parametrize("value", ["0.7", "0.45", "-1"])

@@ -52,7 +52,7 @@ GOOD = "testrock 2500 50e9 0.2 100e6 10 1 0.5"
 def test_poisson_ratio_half(make_lmp, tmp_path):
     mat = material(tmp_path, "testrock 2500 50e9 0.5 100e6 10 1 0.5")
     msg = expect_error(make_lmp, base() + f"pair_style gpd/bond 0.0015\npair_coeff * * {mat} testrock\n",
-                       r"Poisson's ratio nu must lie in \(-1, 0\.5\)")
+                       r"Poisson's ratio nu must lie in \(0, 0\.5\)")
     assert "line 2" in msg
 
 

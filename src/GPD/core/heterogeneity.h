@@ -32,6 +32,28 @@ struct WeibullScale {
   double operator()(double u) const { return std::pow(-std::log(u), inv_m) * inv_mean; }
 };
 
+// Fraction of the bonds whose Weibull factor (modulus m, unit mean) is below `fraction` of
+// the mean: 1 - exp(-(fraction Gamma(1 + 1/m))^m). For m = 1 about 1 % of the bonds are
+// below 1 % of the mean strength, for m = 0.5 13 %, for m = 0.1 94 %.
+inline double weibull_fraction_below(double m, double fraction)
+{
+  const double g = std::tgamma(1.0 + 1.0 / m);
+  if (!std::isfinite(g)) return 1.0;
+  return 1.0 - std::exp(-std::pow(fraction * g, m));
+}
+
+// Admissible Weibull moduli of fix gpd/damage (doc/fix_gpd_damage.rst): m >= 1 is fine;
+// 0.5 <= m < 1 is legal but warned about (more than 1 % of the bonds would carry under 1 %
+// of the mean strength and break at the first load); m < 0.5 is refused (more than 13 %).
+constexpr double kWeibullWarnBelow = 1.0;
+constexpr double kWeibullErrorBelow = 0.5;
+enum class WeibullCheck { Ok, Warn, Error };
+inline WeibullCheck check_weibull_modulus(double m)
+{
+  if (!(m >= kWeibullErrorBelow) || !std::isfinite(m)) return WeibullCheck::Error;
+  return m < kWeibullWarnBelow ? WeibullCheck::Warn : WeibullCheck::Ok;
+}
+
 // The strength factor of every bond: 1 (uniform) or Weibull with modulus m and a seed.
 class StrengthHeterogeneity {
  public:

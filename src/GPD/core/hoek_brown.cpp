@@ -102,7 +102,13 @@ ParameterProblem check_hoek_brown(const HoekBrown &hb, bool any_a)
 {
   if (!(hb.sigma_c > 0.0)) return {"sigma_c", "must be > 0", hb.sigma_c};
   if (!(hb.m_b > 0.0)) return {"m_b", "must be > 0", hb.m_b};
-  if (!(hb.s >= 0.0 && hb.s <= 1.0)) return {"s", "must lie in [0, 1]", hb.s};
+  // s = 0 (the 1997 criterion's very poor rock mass) gives zero tensile and uniaxial
+  // compressive strength: every bond that is not confined would break at once
+  if (!(hb.s > 0.0 && hb.s <= 1.0))
+    return {"s", hb.s == 0.0 ? "must lie in (0, 1]: s = 0 means zero tensile and uniaxial compressive strength, "
+                               "so every bond that is not confined breaks at once (intact rock: s = 1)"
+                             : "must lie in (0, 1]",
+            hb.s};
   if (any_a) {
     if (!(hb.a > 0.0 && hb.a < 1.0)) return {"a", "must lie in (0, 1)", hb.a};
   } else if (!(hb.a >= 0.5 && hb.a <= 0.65)) {

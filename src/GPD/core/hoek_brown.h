@@ -15,7 +15,7 @@ namespace gpd {
 struct HoekBrown {
   double sigma_c = 0.0;    // uniaxial compressive strength (> 0)
   double m_b = 0.0;        // > 0
-  double s = 1.0;          // [0, 1]
+  double s = 1.0;          // (0, 1]
   double a = 0.5;          // [0.5, 0.65]
 
   // HB tensile strength s sigma_c / m_b (tension positive), where the envelope closes.
@@ -40,7 +40,7 @@ struct HoekBrown {
 };
 
 // The admissible ranges of the parameters (doc/materials.rst): sigma_c > 0, m_b > 0,
-// s in [0, 1], a in [0.5, 0.65] (any a in (0, 1) with any_a, fix gpd/damage force_a yes).
+// s in (0, 1], a in [0.5, 0.65] (any a in (0, 1) with any_a, fix gpd/damage force_a yes).
 // An empty field means all are in range; otherwise the first offending parameter, its range
 // in words and its value.
 struct ParameterProblem {

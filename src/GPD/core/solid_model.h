@@ -28,6 +28,17 @@ struct SolidSettings {
   double dt_safety = 0.3;                      // C of eq. 15
 };
 
+// The check of particle masses at the first run (doc/pair_gpd_bond.rst, "Particle mass"): a
+// particle's mass must lie within a factor kMassFactor of the lattice mass of its nearest
+// bond length (SolidModel::lattice_mass). Regular lattices give 0.7 to 1 (fcc 0.71, hex 0.87,
+// square and simple cubic 1) and irregular packings somewhat more than 1; a mass for the
+// wrong dimension or of another unit is off by orders of magnitude.
+constexpr double kMassFactor = 3.0;
+inline bool mass_matches_spacing(double mass, double lattice_mass)
+{
+  return mass > 0.0 && lattice_mass > 0.0 && mass <= kMassFactor * lattice_mass && kMassFactor * mass >= lattice_mass;
+}
+
 class SolidModel {
  public:
   // materials: the materials in use; type_material[t] indexes them for atom type t
@@ -55,6 +66,13 @@ class SolidModel {
   {
     const Material *m = material_of_type(type);
     return m ? mass / (m->density * thickness_factor()) : 0.0;
+  }
+  // The mass of a particle of this type whose volume is that of a square (2D) or simple cubic
+  // (3D) lattice cell of side `spacing`: rho d^2 t in 2D, rho d^3 in 3D; 0 without material.
+  double lattice_mass(int type, double spacing) const
+  {
+    const Material *m = material_of_type(type);
+    return m ? m->density * thickness_factor() * std::pow(spacing, dim_) : 0.0;
   }
   // Volume V_i = t A_i (2D) or V_i (3D): weights the energy, the forces and the stress.
   double volume(double mass, int type) const { return thickness_factor() * measure(mass, type); }

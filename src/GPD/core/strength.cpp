@@ -37,6 +37,11 @@ StrengthProblem make_strength(const Material &m, const StrengthOverrides &ov, co
   const ParameterProblem p = check_hoek_brown(out.hb, opt.any_a);
   if (!p.ok())
     return {p.field, got(p.range, p.value) + (p.field == "a" && !opt.any_a ? "; add 'force_a yes' to use it anyway" : "")};
+  // the magnitude bound of the material file applies to the overrides too (materials.rst)
+  if (!magnitude_problem(out.hb.sigma_c).empty()) return {"sigma_c", magnitude_problem(out.hb.sigma_c)};
+  if (!magnitude_problem(out.hb.m_b).empty()) return {"m_b", magnitude_problem(out.hb.m_b)};
+  if (!std::isnan(ov.sigma_t) && !magnitude_problem(ov.sigma_t).empty())
+    return {"sigma_t", magnitude_problem(ov.sigma_t)};
   out.sigma_t = !std::isnan(ov.sigma_t) ? ov.sigma_t : (m.sigma_t > 0.0 ? m.sigma_t : out.hb.tensile_limit());
   if (!(out.sigma_t > 0.0)) return {"tensile strength", "is zero (s = 0): give sigma_t"};
   out.sigma_t_given = out.sigma_t;
