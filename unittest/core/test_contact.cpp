@@ -87,6 +87,34 @@ TEST(Contact, VelocityWeakeningGoesFromStaticToKinetic)
   EXPECT_NEAR(f.kinetic(100.0), 0.4, 1e-12);
 }
 
+// The overlap term sets the separation velocity beta overlap / dt once; a pair already
+// separating that fast is left alone, so repeated steps do not keep adding kinetic energy
+// (an overlap that appears at once is not released like a compressed spring).
+TEST(Contact, OverlapRecoveryNeverAddsToASeparatingPair)
+{
+  const Vec<2> n(0.0, 1.0);
+  const double m = 2.0, dt = 1e-3, beta = 0.1, overlap = 1e-4;
+  const double target = beta * overlap / dt;
+  // separating faster than the target: open
+  EXPECT_EQ(ideal_plastic_contact<2>(law(0.5, 0.5, 0.0, beta), m, dt, n, Vec<2>(0.0, 1.5 * target), overlap).mode,
+            ContactMode::Open);
+  // separating slower: brought exactly to the target, not beyond
+  const auto c = ideal_plastic_contact<2>(law(0.5, 0.5, 0.0, beta), m, dt, n, Vec<2>(0.0, 0.5 * target), overlap);
+  EXPECT_NEAR(0.5 * target + dt * c.on_j.dot(n) / m, target, 1e-15);
+  // a pair that overlaps without moving, stepped with the contact alone: its separation
+  // speed never exceeds beta times the initial overlap per step, and its kinetic energy
+  // is bounded by that speed (with an additive term it grew like a released spring)
+  double gap = -overlap, w = 0.0, wmax = 0.0;
+  for (int step = 0; step < 200; step++) {
+    const auto cs = ideal_plastic_contact<2>(law(0.5, 0.5, 0.0, beta), m, dt, n, Vec<2>(0.0, w), std::max(0.0, -gap));
+    w += dt * cs.on_j.dot(n) / m;
+    gap += dt * w;
+    wmax = std::max(wmax, w);
+  }
+  EXPECT_LE(wmax, target * (1.0 + 1e-12));
+  EXPECT_GT(gap, 0.0);    // the overlap is gone
+}
+
 TEST(Contact, OverlapIsPushedApartAtTheGivenRate)
 {
   const Vec<3> n(0.0, 0.0, 1.0);

@@ -3,8 +3,8 @@
 // unit normal n from i to j, and the relative velocity w = v_j - v_i predicted for the next
 // position update with all other forces (velocity Verlet: v^{n+1/2} + dt f / m), the force
 // on j (minus it on i) is
-//   normal:  F_n = -m (w.n) / dt  n   when approaching (w.n < 0), plus an overlap term
-//            -beta m overlap / dt^2 n; never tensile                               (eq. 25)
+//   normal:  F_n = m / dt max(0, beta overlap / dt - w.n): the normal velocity brought to
+//            zero, or to the separation that removes beta of an overlap; never tensile (eq. 25)
 //   stick:   F_t = -m w_t / dt,  w_t = w - (w.n) n                                   (eq. 26)
 //   slip when |F_t| > mu_s |F_n|:  F_t = -mu(|w_t|) |F_n| w_t / |w_t|                (eq. 27)
 // with mu(v) = mu_k + (mu_s - mu_k) exp(-v / v_c) for velocity weakening (v_c > 0), mu_k
@@ -50,9 +50,12 @@ inline ContactForce<D> ideal_plastic_contact(const FrictionLaw &law, double m_re
 {
   ContactForce<D> c;
   const double wn = w.dot(n);
-  double fn = 0.0;    // magnitude of the compressive normal force
-  if (wn < 0.0) fn += -m_red * wn / dt;
-  if (overlap > 0.0) fn += law.overlap_rate * m_red * overlap / (dt * dt);
+  // the normal velocity the pair is brought to: zero, or the separation that removes the
+  // fraction beta of an overlap in one step. A pair already separating at least that fast
+  // feels nothing: the overlap term sets a velocity, it does not add one at every step
+  // (which released the energy of an overlap like a spring; eq. 25)
+  const double target = overlap > 0.0 ? law.overlap_rate * overlap / dt : 0.0;
+  const double fn = wn < target ? m_red * (target - wn) / dt : 0.0;    // compressive normal force
   if (!(fn > 0.0)) return c;    // separating and not overlapping: no force, no friction
   c.normal = fn;
   c.on_j = fn * n;    // pushes j away from i along n
