@@ -26,6 +26,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstring>
 
 using namespace LAMMPS_NS;
@@ -474,7 +475,8 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
   const double touch = kTouch * contact_distance;
   const double reachsq = touch * touch * (1.0 + gpd::kLateralReach * gpd::kLateralReach);
 
-  auto contact = [&](int i, int j, const Vec &n, const Vec &w, double overlap, double c_i = 1.0, double c_j = 1.0) {
+  auto contact = [&](int i, int j, const Vec &n, const Vec &w, double overlap, double reach, double c_i = 1.0,
+                     double c_j = 1.0) {
     // a particle of the prescribed group moves as imposed: it has infinite mass for the pair
     const bool fixed_i = (mask[i] & prescribed_bit) != 0, fixed_j = (mask[j] & prescribed_bit) != 0;
     if (fixed_i && fixed_j) return;
@@ -485,7 +487,10 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
     const double mred =
         gpd::face_contact_mass(mass_of[i], mass_of[j], c_i, c_j, fixed_i, fixed_j, ncontact[i], ncontact[j]);
     const gpd::FrictionLaw &lw = laws(type[i], type[j]);
-    const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, overlap));
+    // against a particle of prescribed motion an overlap is always removed at the full rate:
+    // the imposed motion does the work, and nothing may pass through a platen
+    const double bound = fixed_i || fixed_j ? std::numeric_limits<double>::infinity() : reach;
+    const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, overlap), bound);
     if (c.mode == gpd::ContactMode::Open) return;
     // summed per particle, added to f after all contacts (a prescribed particle's is only
     // reported: its motion is imposed)
@@ -537,14 +542,14 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
           // the response of the jump to the pair force (eq. 30c): each side's weight in Fbar
           const double wi = solid.fragment[i] ? 0.0 : solid.fragment[j] ? 1.0 : 0.5, wj = 1.0 - wi;
           const Vec si = Eigen::Map<const Vec>(fdot[i] + 9), sj = Eigen::Map<const Vec>(fdot[j] + 9);
-          contact(i, j, g.n, g.rate, -g.gap, 1.0 - wi * si.dot(X), 1.0 + wj * sj.dot(X));
+          contact(i, j, g.n, g.rate, -g.gap, std::numeric_limits<double>::infinity(), 1.0 - wi * si.dot(X), 1.0 + wj * sj.dot(X));
         }
         continue;
       }
       const double rsq = xij.squaredNorm();
       if (gpd::crack_faces_touch(rsq, r0 * r0)) {
         const double r = std::sqrt(rsq);
-        contact(i, j, Vec(xij / r), w, r0 - r);
+        contact(i, j, Vec(xij / r), w, r0 - r, std::numeric_limits<double>::infinity());
       }
     }
     // separate bodies from the neighbor list, in the order of the partners' IDs: the sum of a
@@ -572,8 +577,10 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
         p_i.sharpness = normal[i][3];
         p_j.sharpness = normal[j][3];
         const auto g = gpd::body_contact_geometry<D>(p_i, p_j, r);
+        // the gap of a body pair is measured along surface normals, which can turn at once
+        // (a surface particle losing bonds): its overlap recovery is bounded (eq. 25a)
         if (g.gap < touch && g.lateral < gpd::kLateralReach * contact_distance)
-          contact(i, j, g.n, relative_velocity(i, j), contact_distance - g.gap);
+          contact(i, j, g.n, relative_velocity(i, j), contact_distance - g.gap, contact_distance);
       }
     }
     // particles of one body that never had a bond (fragments, debris, parts brought together
@@ -587,7 +594,7 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
         const double d = gpd::fragment_contact_distance<D>(solid.measure[i], solid.measure[j]);
         if (!gpd::crack_faces_touch(rsq, d * d)) continue;
         const double r = std::sqrt(rsq);
-        contact(i, j, Vec(xij / r), relative_velocity(i, j), d - r);
+        contact(i, j, Vec(xij / r), relative_velocity(i, j), d - r, std::numeric_limits<double>::infinity());
       }
     }
   }

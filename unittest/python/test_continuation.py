@@ -142,7 +142,7 @@ fix fric all gpd/friction mu_k 0.5
 
 # name: (build, fixes, dimension, steps N, split step a, friction fix ID or None)
 SCENES = {
-    "flaw_friction_2d": (COMPRESSION_2D, COMPRESSION_2D_FIXES, 2, 250, 170, "fric"),
+    "flaw_friction_2d": (COMPRESSION_2D, COMPRESSION_2D_FIXES, 2, 250, 120, "fric"),
     "softening_2d": (SOFTENING_2D, SOFTENING_2D_FIXES, 2, 300, 200, None),
     "bodies_2d": (BODIES_2D, BODIES_2D_FIXES, 2, 200, 120, "fric"),
     "flaw_friction_3d": (DAMAGE_3D, DAMAGE_3D_FIXES, 3, 200, 130, "fric"),

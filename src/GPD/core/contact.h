@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace gpd {
 
@@ -42,19 +43,32 @@ template <int D> struct ContactForce {
   ContactMode mode = ContactMode::Open;
 };
 
+// Fraction of the contact distance up to which an overlap is removed at the full rate beta;
+// beyond it the recovery speed is at most the pair's speed (eq. 25a).
+constexpr double kFreeOverlap = 0.01;
+
 // n: unit normal from i to j; w: predicted relative velocity v_j - v_i; overlap >= 0 is how
-// far the pair is inside its contact distance (0 for a pair just touching).
+// far the pair is inside its contact distance (0 for a pair just touching); reach: the
+// contact distance (for the bound of eq. 25a; infinite: no bound).
 template <int D>
 inline ContactForce<D> ideal_plastic_contact(const FrictionLaw &law, double m_red, double dt, const Vec<D> &n,
-                                             const Vec<D> &w, double overlap)
+                                             const Vec<D> &w, double overlap,
+                                             double reach = std::numeric_limits<double>::infinity())
 {
   ContactForce<D> c;
   const double wn = w.dot(n);
   // the normal velocity the pair is brought to: zero, or the separation that removes the
   // fraction beta of an overlap in one step. A pair already separating at least that fast
   // feels nothing: the overlap term sets a velocity, it does not add one at every step
-  // (which released the energy of an overlap like a spring; eq. 25)
-  const double target = overlap > 0.0 ? law.overlap_rate * overlap / dt : 0.0;
+  // (which released the energy of an overlap like a spring; eq. 25). An overlap larger than
+  // a small fraction of the contact distance has appeared at once (a surface normal that
+  // turned, a particle slipped between two): its recovery is no faster than the pair moves,
+  // so it cannot throw the pair apart (eq. 25a)
+  double target = 0.0;
+  if (overlap > 0.0) {
+    const double free = std::min(overlap, kFreeOverlap * reach);
+    target = std::min(law.overlap_rate * overlap / dt, std::max(w.norm(), law.overlap_rate * free / dt));
+  }
   const double fn = wn < target ? m_red * (target - wn) / dt : 0.0;    // compressive normal force
   if (!(fn > 0.0)) return c;    // separating and not overlapping: no force, no friction
   c.normal = fn;
