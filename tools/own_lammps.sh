@@ -314,6 +314,7 @@ tail -n 3 "$OUT/ctest.log"
 SUBSET=(unittest/python/test_golden.py unittest/python/test_mpi.py unittest/python/test_restart.py
         unittest/python/test_drivers.py unittest/python/test_static.py unittest/python/test_pwave.py
         unittest/python/test_patch.py unittest/python/test_energy.py unittest/python/test_interface.py
+        unittest/python/test_continuation.py unittest/python/test_impact.py unittest/python/test_fragments.py
         unittest/python/test_damage.py::test_restart_in_the_middle_of_cracking
         unittest/python/test_damage.py::test_mpi_same_broken_bonds
         unittest/python/test_friction.py::test_restart_during_sliding)
