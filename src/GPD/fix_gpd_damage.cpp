@@ -155,7 +155,7 @@ FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
   options.need_fracture_energy = softening;
 
   vector_flag = 1;
-  size_vector = 3;
+  size_vector = 4;
   global_freq = 1;
   extvector = 0;
   peratom_flag = 1;
@@ -396,10 +396,14 @@ void FixGPDDamage::apply_flaws()
    onset on every intact bond with both ends in the group (eqs. 21-23)
 ------------------------------------------------------------------------- */
 
-// the cohesive forces belong to the forces of the set-up, as to those of every step
+// the cohesive forces belong to the forces of the set-up, as to those of every step (the
+// set-up is not a step: it adds no cohesive work)
 void FixGPDDamage::setup(int vflag)
 {
-  if (softening) post_force(vflag);
+  if (!softening) return;
+  in_setup = true;
+  post_force(vflag);
+  in_setup = false;
 }
 
 void FixGPDDamage::end_of_step()
@@ -558,11 +562,15 @@ void FixGPDDamage::post_force(int)
   }
   comm_fields.clear();
   comm_fields.add(area.data(), 1, 1);
+  // the ghosts' velocities for the opening rate of the cohesive work (without comm_modify vel)
+  comm_fields.add(atom->v[0], 3, 3);
   comm->forward_comm(this, comm_fields.width());
 
   double **x = atom->x;
+  double **v = atom->v;
   double **f = atom->f;
   const tagint *tag = atom->tag;
+  const double dt = update->dt;
   double *cohesive = bonds->bond_column(col_cohesive);
   for (int i = 0; i < nlocal; i++) {
     for (int k = 0; k < t.bonds(i); k++) {
@@ -590,12 +598,23 @@ void FixGPDDamage::post_force(int)
       }
       const double a_ij = 0.5 * (area[i] + area[j]);
       for (int d = 0; d < dim; d++) f[i][d] += a_ij * traction * e[d] / r;
+      // work done on the law as the faces open (the half-step opening rate), once per bond
+      if (!in_setup && tag[i] < bonds->partner_tag(i, k)) {
+        double rate = 0.0;
+        for (int d = 0; d < dim; d++) rate += (v[j][d] - v[i][d]) * e[d] / r;
+        cohesive_work_local += a_ij * traction * rate * dt;
+      }
     }
   }
 }
 
 double FixGPDDamage::compute_vector(int n)
 {
+  if (n == 3) {    // cohesive work, summed over the ranks (collective, as thermo output is)
+    double total = 0.0;
+    MPI_Allreduce(&cohesive_work_local, &total, 1, MPI_DOUBLE, MPI_SUM, world);
+    return total;
+  }
   // bonds broken in tension, in shear, cut by flaws (the bond store counts them)
   return bonds ? bonds->broken((gpd::BreakReason) n) : 0.0;
 }
@@ -610,19 +629,24 @@ void FixGPDDamage::unpack_forward_comm(int n, int first, double *buf)
   comm_fields.unpack(n, first, buf);
 }
 
+// called on every rank: the cohesive work is summed here, and kept by rank 0 on reading
 void FixGPDDamage::write_restart(FILE *fp)
 {
+  double total = 0.0;
+  MPI_Allreduce(&cohesive_work_local, &total, 1, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me == 0) {
-    double list[1] = {flaws_applied ? 1.0 : 0.0};
-    int size = sizeof(double);
+    double list[2] = {flaws_applied ? 1.0 : 0.0, total};
+    int size = 2 * sizeof(double);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 1, fp);
+    fwrite(list, sizeof(double), 2, fp);
   }
 }
 
 void FixGPDDamage::restart(char *buf)
 {
-  flaws_applied = ((double *) buf)[0] > 0.5;
+  const double *list = (const double *) buf;
+  flaws_applied = list[0] > 0.5;
+  cohesive_work_local = comm->me == 0 ? list[1] : 0.0;
 }
 
 double FixGPDDamage::memory_usage()

@@ -82,6 +82,8 @@ class FixGPDDamage : public Fix {
   std::vector<double> smoothed;   // work array, 6 per local atom
   std::vector<double> gauge;      // failure gauge of local and ghost atoms, work array
   std::vector<double> area;       // crack-area share of local and ghost atoms (eq. 24b)
+  double cohesive_work_local = 0.0;    // work done on the cohesive law by this rank's bonds
+  bool in_setup = false;
   GPDCommFields comm_fields;
   double *damage;       // per-atom D_i (eq. 24), migrates with the atoms
   int ndamage;          // rows allocated in damage

@@ -156,7 +156,7 @@ print "{globals}" file {name}.globals screen no
 def globals_line(fric, damage=True):
     words = []
     if damage:
-        words.append("breaks $(f_dmg[1]) $(f_dmg[2]) $(f_dmg[3])")
+        words.append("breaks $(f_dmg[1]) $(f_dmg[2]) $(f_dmg[3]) cohesive $(f_dmg[4]:%.17g)")
     if fric:
         words.append(f"work $(f_{fric}[1]:%.17g) stick $(f_{fric}[2]) slip $(f_{fric}[3])")
     return " ".join(words)
@@ -224,6 +224,7 @@ def test_split_and_restart_continue_exactly(tmp_path, scene):
         assert np.array_equal(dump[:, 7:9], ref_dump[:, 7:9]), f"{name}: intact bonds or damage differ"
         if has_damage:
             assert g["breaks"] == ref_glob["breaks"], name
+            assert g["cohesive"][0] == pytest.approx(ref_glob["cohesive"][0], rel=1e-12, abs=0.0), name
         if fric:
             assert g["stick"] == ref_glob["stick"] and g["slip"] == ref_glob["slip"], name
             assert g["work"][0] == pytest.approx(ref_glob["work"][0], rel=1e-12, abs=0.0), name
