@@ -96,7 +96,7 @@ void PairGPDBond::allocate()
 
 /* ----------------------------------------------------------------------
    pair_style gpd/bond h [kernel cubic|wendland] [plane strain|stress] [thickness t]
-                        [hourglass c] [viscosity alpha] [safety C]
+                        [hourglass c] [viscosity alpha] [safety C] [law svk|neohookean]
 ------------------------------------------------------------------------- */
 
 void PairGPDBond::settings(int narg, char **arg)
@@ -136,10 +136,13 @@ void PairGPDBond::settings(int narg, char **arg)
       params.dt_safety = utils::numeric(FLERR, val, false, lmp);
       if (!(params.dt_safety > 0.0 && params.dt_safety <= 1.0))
         error->all(FLERR, "pair_style gpd/bond: safety factor must lie in (0, 1] (got {})", val);
+    } else if (key == "law") {
+      if (!gpd::parse_elastic_law(val, params.law))
+        error->all(FLERR, "pair_style gpd/bond: unknown elastic law '{}'; use svk or neohookean", val);
     } else {
       error->all(FLERR,
                  "pair_style gpd/bond: unknown keyword '{}'; known: kernel, plane, thickness, "
-                 "hourglass, viscosity, safety",
+                 "hourglass, viscosity, safety, law",
                  key);
     }
     iarg += 2;
@@ -321,7 +324,8 @@ double PairGPDBond::init_one(int i, int j)
 }
 
 /* ----------------------------------------------------------------------
-   stable time step, eq. (15), reported at every run setup
+   stable time step, eq. (15), reported at every run setup; a timestep above it is warned
+   about, one above kTimestepErrorFactor times the limit of stability (C = 1) is refused
 ------------------------------------------------------------------------- */
 
 void PairGPDBond::setup()
@@ -336,13 +340,23 @@ void PairGPDBond::setup()
   dt_stable = solid->stable_time_step(vmax);
   if (comm->me == 0)
     utils::logmesg(lmp,
-                   "pair gpd/bond: h = {:.6g}, kernel {}, c_p = {:.6g}, |v|max = {:.6g}, stable "
+                   "pair gpd/bond: h = {:.6g}, kernel {}, law {}, c_p = {:.6g}, |v|max = {:.6g}, stable "
                    "time step {:.6g} (safety {}), timestep {:.6g}\n",
-                   params.h, gpd::kernel_name(params.kernel), solid->max_wave_speed(), vmax, dt_stable,
-                   params.dt_safety, update->dt);
+                   params.h, gpd::kernel_name(params.kernel), gpd::elastic_law_name(params.law),
+                   solid->max_wave_speed(), vmax, dt_stable, params.dt_safety, update->dt);
+  const double limit = solid->stability_limit();
+  const double factor = gpd::SolidModel::kTimestepErrorFactor;
+  if (update->dt > factor * limit)
+    error->all(FLERR,
+               "pair gpd/bond: timestep {:.6g} is {:.3g} times the limit of stability h / (c_p sqrt(1 + "
+               "c_hg/4)) = {:.6g} (eq. 15 with safety 1); above {} times that limit the explicit "
+               "integration blows up: set 'timestep' to at most the stable time step {:.6g}",
+               update->dt, update->dt / limit, limit, factor, dt_stable);
   if (update->dt > dt_stable)
-    error->warning(FLERR, "pair gpd/bond: timestep {:.6g} exceeds the stable time step {:.6g}; reduce it",
-                   update->dt, dt_stable);
+    error->warning(FLERR,
+                   "pair gpd/bond: timestep {:.6g} exceeds the stable time step {:.6g}; reduce it ({:.3g} "
+                   "times the limit of stability {:.6g}; the run stops with an ERROR above {} times)",
+                   update->dt, dt_stable, update->dt / limit, limit, factor);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -456,19 +470,29 @@ template <int D> void PairGPDBond::compute_dim()
     };
   };
 
-  // pass 1: deformation gradient, eq. (6); fragments and non-GPD particles carry F = I
+  // pass 1: deformation gradient, eq. (6); fragments and non-GPD particles carry F = I.
+  // Loud failure (doc/pair_gpd_bond.rst, "Stability checks"): a GPD particle that moved more
+  // than kMaxStepFraction h in the last step (|v| dt, velocity Verlet), a particle with stress
+  // whose F is not finite, or an undamaged one (g_i = 1: no bond broken by damage) that is
+  // inverted (det F <= 0) stops the run. Damaged particles in crushed zones may invert in
+  // legitimate fracture; they are left alone.
+  const double step_limit = gpd::SolidModel::kMaxStepFraction * params.h;
+  const double step_limit_sq = update->dt > 0.0 ? step_limit * step_limit / (update->dt * update->dt) : HUGE_VAL;
   for (int i = 0; i < nlocal; i++) {
-    fragment[i] = !solid->has_material(type[i]) || bonds->flag(i, fragment_mask);
+    const bool gpd_particle = solid->has_material(type[i]);
+    if (gpd_particle) {
+      const double v2 = v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2];
+      if (!(v2 <= step_limit_sq)) moved_too_far(i, std::sqrt(v2));
+    }
+    fragment[i] = !gpd_particle || bonds->flag(i, fragment_mask);
     if (fragment[i]) {
       gpd::store_block<D>(Mat::Identity(), defgrad[i]);
       continue;
     }
     const Mat F = gpd::particle_deformation_gradient<D>(t, g, x, i, gpd::load_correction<D>(lcorr + 9 * (size_t) i));
-    if (!F.allFinite())
-      error->one(FLERR,
-                 "pair gpd/bond: non-finite deformation gradient at atom {} on step {}: the run is "
-                 "unstable; reduce the timestep (stable step {:.6g})",
-                 atom->tag[i], update->ntimestep, dt_stable);
+    const double J = F.determinant();
+    if (!F.allFinite() || !(J < HUGE_VAL)) inverted_particle(i, J, false);
+    if (!(J > 0.0) && stiffness[i] == 1.0) inverted_particle(i, J, true);
     gpd::store_block<D>(F, defgrad[i]);
   }
   comm_fields.clear();
@@ -516,6 +540,38 @@ template <int D> void PairGPDBond::compute_dim()
     const Vec fi = gpd::particle_bond_forces<D>(t, g, x, astress[0], 9, i, Vi, viscosity, tally(i));
     for (int d = 0; d < D; d++) f[i][d] += fi[d];
   }
+}
+
+/* ----------------------------------------------------------------------
+   loud failure: the run stops where it blew up (error->one: the rank that sees it)
+------------------------------------------------------------------------- */
+
+void PairGPDBond::moved_too_far(int i, double speed)
+{
+  error->one(FLERR,
+             "pair gpd/bond: atom {} moved {:.6g} in one step on step {} (|v| = {:.6g}, more than {} h = "
+             "{:.6g}): the run has blown up; reduce the timestep (the stable time step at the start of "
+             "the run was {:.6g}) or the loading rate{}",
+             atom->tag[i], speed * update->dt, update->ntimestep, speed, gpd::SolidModel::kMaxStepFraction,
+             gpd::SolidModel::kMaxStepFraction * params.h, dt_stable,
+             params.law == gpd::ElasticLaw::StVenantKirchhoff
+                 ? "; under large compression use 'law neohookean' ('law svk' collapses beyond ~20-40 % strain)"
+                 : "");
+}
+
+void PairGPDBond::inverted_particle(int i, double J, bool inverted)
+{
+  error->one(FLERR,
+             "pair gpd/bond: atom {} {} (det F = {:.6g}{}) on step {}: its neighbours have crossed it and "
+             "the run has blown up; {}reduce the timestep (the stable time step at the start of the run "
+             "was {:.6g}) or the loading rate, and check that no body is driven through another",
+             atom->tag[i], inverted ? "is inverted" : "has a non-finite deformation gradient", J,
+             inverted ? " <= 0" : "", update->ntimestep,
+             params.law == gpd::ElasticLaw::StVenantKirchhoff
+                 ? "'law svk' (St Venant-Kirchhoff) softens in compression and collapses beyond ~20-40 % "
+                   "strain: for large compression use 'pair_style gpd/bond ... law neohookean'; or "
+                 : "",
+             dt_stable);
 }
 
 // pair virial (x_i - x_j) (x) f_i of a bond, shared half by each end (theory §2.8)
@@ -635,8 +691,11 @@ void PairGPDBond::write_restart(FILE *fp)
     const int len = (int) m.name.size();
     fwrite(&len, sizeof(int), 1, fp);
     fwrite(m.name.data(), sizeof(char), len, fp);
+    // slot 9 carries the elastic law of the pair (0 svk, 1 neohookean): files written before
+    // the law existed have 0.0 there and read as svk
+    const double law = params.law == gpd::ElasticLaw::NeoHookean ? 1.0 : 0.0;
     const double vals[10] = {m.density, m.youngs, m.poisson, m.hb.sigma_c, m.hb.m_b,
-                             m.hb.s,    m.hb.a,   m.sigma_t, m.fracture_energy, 0.0};
+                             m.hb.s,    m.hb.a,   m.sigma_t, m.fracture_energy, law};
     fwrite(vals, sizeof(double), 10, fp);
   }
   const int n = atom->ntypes;
@@ -673,6 +732,7 @@ void PairGPDBond::read_restart(FILE *fp)
     m.hb.a = vals[6];
     m.sigma_t = vals[7];
     m.fracture_energy = vals[8];
+    params.law = vals[9] == 1.0 ? gpd::ElasticLaw::NeoHookean : gpd::ElasticLaw::StVenantKirchhoff;
   }
   const int n = atom->ntypes;
   for (int i = 1; i <= n; i++) {

@@ -108,6 +108,8 @@ class PairGPDBond : public Pair {
   template <int D> void compute_dim();
   template <int D> void tally_bond_virial(int i, const gpd::Vec<D> &xij, const gpd::Vec<D> &fij);
   double mass_of(int i) const;
+  [[noreturn]] void moved_too_far(int i, double speed);
+  [[noreturn]] void inverted_particle(int i, double J, bool inverted);
 };
 
 }    // namespace LAMMPS_NS

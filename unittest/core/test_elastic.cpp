@@ -1,5 +1,7 @@
 // St Venant-Kirchhoff law: zero state, Hooke limit, P = dW/dF, objectivity, plane
 // strain / plane stress reductions, elastic constants and wave speed, time step.
+// Compressible neo-Hookean (eqs. 10d-10f): agreement with SVK to O(strain^2), P = dW/dF,
+// objectivity, the plane modes as the embedded 3D law, monotone uniaxial compression to 50 %.
 #include "elastic.h"
 #include "material.h"
 #include "solid_model.h"
@@ -528,4 +530,343 @@ TEST(DamagedLaw, CompressionKeptShearAndTensionLost)
   const double K = c2.lambda + 2.0 * c2.mu / 3.0;
   EXPECT_NEAR(p0(2, 2), K * trE / J, 1e-9 * std::fabs(K * trE));
   EXPECT_NEAR(p0(0, 0), K * trE * (1.0 - e) * (1.0 - e) / J, 1e-9 * std::fabs(K * trE));
+}
+
+// ---- compressible neo-Hookean (eqs. 10d-10f) ------------------------------------------
+
+namespace {
+
+template <int D> double nh_energy(const Mat<D> &F, const ElasticConstants &c, double g = 1.0)
+{
+  Mat<D> P;
+  double w;
+  gpd::neohookean_piola<D>(F, c, P, w, g);
+  return w;
+}
+
+template <int D> Mat<D> nh_piola(const Mat<D> &F, const ElasticConstants &c, double g = 1.0)
+{
+  Mat<D> P;
+  double w;
+  gpd::neohookean_piola<D>(F, c, P, w, g);
+  return P;
+}
+
+template <int D> Mat<D> svk_piola_of(const Mat<D> &F, const ElasticConstants &c)
+{
+  Mat<D> P;
+  double w;
+  gpd::svk_piola<D>(F, c, P, w);
+  return P;
+}
+
+// P = dW/dF by central differences, at moderate and large deformations
+template <int D> void check_nh_piola_is_energy_gradient(const ElasticConstants &c, double g, double amp, int seed)
+{
+  std::mt19937 rng(seed);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Mat<D> F = random_near_identity<D>(rng, amp);
+    if (F.determinant() < 0.2) continue;
+    const Mat<D> P = nh_piola<D>(F, c, g);
+    const double hstep = 1e-6;
+    for (int a = 0; a < D; ++a)
+      for (int b = 0; b < D; ++b) {
+        Mat<D> Fp = F, Fm = F;
+        Fp(a, b) += hstep;
+        Fm(a, b) -= hstep;
+        const double fd = (nh_energy<D>(Fp, c, g) - nh_energy<D>(Fm, c, g)) / (2.0 * hstep);
+        EXPECT_NEAR(P(a, b), fd, 1e-6 * (1.0 + P.cwiseAbs().maxCoeff()))
+            << "D " << D << " g " << g << " mode " << int(c.mode) << " (" << a << "," << b << ")";
+      }
+  }
+}
+
+}    // namespace
+
+TEST(NeoHookean, LawNames)
+{
+  gpd::ElasticLaw law = gpd::ElasticLaw::NeoHookean;
+  EXPECT_TRUE(gpd::parse_elastic_law("svk", law));
+  EXPECT_EQ(law, gpd::ElasticLaw::StVenantKirchhoff);
+  EXPECT_TRUE(gpd::parse_elastic_law("neohookean", law));
+  EXPECT_EQ(law, gpd::ElasticLaw::NeoHookean);
+  EXPECT_FALSE(gpd::parse_elastic_law("mooney", law));
+  EXPECT_STREQ(gpd::elastic_law_name(gpd::ElasticLaw::NeoHookean), "neohookean");
+  EXPECT_STREQ(gpd::elastic_law_name(gpd::ElasticLaw::StVenantKirchhoff), "svk");
+}
+
+TEST(NeoHookean, ZeroAtIdentityAndHandValue)
+{
+  const ElasticConstants c = gpd::elastic_constants(rock(1.0, 0.25, 1.0), 3, PlaneMode::Strain);
+  Mat3 P;
+  double w = -1.0;
+  ASSERT_TRUE(gpd::neohookean_piola<3>(Mat3::Identity(), c, P, w));
+  EXPECT_EQ(w, 0.0);
+  EXPECT_LT(P.cwiseAbs().maxCoeff(), 1e-16);
+  // F = diag(a, 1, 1): P11 = mu (a - 1/a) + lambda ln a / a, P22 = lambda ln a,
+  // W = mu/2 (a^2 - 1 - 2 ln a) + lambda/2 (ln a)^2
+  const double a = 0.6, l = lam(1.0, 0.25), mu = shear(1.0, 0.25);
+  Mat3 F = Mat3::Identity();
+  F(0, 0) = a;
+  ASSERT_TRUE(gpd::neohookean_piola<3>(F, c, P, w));
+  EXPECT_NEAR(P(0, 0), mu * (a - 1.0 / a) + l * std::log(a) / a, 1e-15);
+  EXPECT_NEAR(P(1, 1), l * std::log(a), 1e-15);
+  EXPECT_NEAR(P(2, 2), l * std::log(a), 1e-15);
+  EXPECT_NEAR(w, 0.5 * mu * (a * a - 1.0 - 2.0 * std::log(a)) + 0.5 * l * std::log(a) * std::log(a), 1e-15);
+  // an inverted or degenerate F is refused with NaN
+  F(0, 0) = -0.1;
+  EXPECT_FALSE(gpd::neohookean_piola<3>(F, c, P, w));
+  EXPECT_TRUE(std::isnan(w));
+  Mat<2> P2;
+  EXPECT_FALSE(gpd::neohookean_piola<2>(Mat<2>::Zero(), gpd::elastic_constants(rock(1.0, 0.25, 1.0), 2, PlaneMode::Strain), P2, w));
+}
+
+// Same lambda, mu as SVK: the two laws agree to first order, the difference is O(strain^2).
+TEST(NeoHookean, SmallStrainAgreesWithSvk)
+{
+  std::mt19937 rng(71);
+  const Material m = rock(1.0, 0.27, 1.0);
+  for (int dim : {2, 3})
+    for (PlaneMode mode : {PlaneMode::Strain, PlaneMode::Stress}) {
+      if (dim == 3 && mode == PlaneMode::Stress) continue;
+      const ElasticConstants c = gpd::elastic_constants(m, dim, mode);
+      for (int trial = 0; trial < 10; ++trial) {
+        double prev_ratio = 0.0;
+        for (double eps : {1e-2, 1e-3, 1e-4}) {
+          double diff = 0.0, size = 0.0;
+          if (dim == 3) {
+            std::mt19937 r2(100 + trial);
+            const Mat3 F = random_near_identity<3>(r2, eps);
+            diff = (nh_piola<3>(F, c) - svk_piola_of<3>(F, c)).cwiseAbs().maxCoeff();
+            size = svk_piola_of<3>(F, c).cwiseAbs().maxCoeff();
+            const Mat3 sn = gpd::neohookean_cauchy<3>(F, c), ss = gpd::svk_cauchy<3>(F, c);
+            EXPECT_LT((sn - ss).cwiseAbs().maxCoeff(), 10.0 * eps * eps);
+          } else {
+            std::mt19937 r2(200 + trial);
+            const Mat<2> F = random_near_identity<2>(r2, eps);
+            diff = (nh_piola<2>(F, c) - svk_piola_of<2>(F, c)).cwiseAbs().maxCoeff();
+            size = svk_piola_of<2>(F, c).cwiseAbs().maxCoeff();
+            const Mat3 sn = gpd::neohookean_cauchy<2>(F, c), ss = gpd::svk_cauchy<2>(F, c);
+            EXPECT_LT((sn - ss).cwiseAbs().maxCoeff(), 10.0 * eps * eps);
+          }
+          EXPECT_LT(diff, 10.0 * eps * eps) << "dim " << dim << " eps " << eps;
+          EXPECT_GT(size, 0.1 * eps);
+          // the difference falls as eps^2: a factor ~100 per decade
+          if (prev_ratio > 0.0) EXPECT_LT(diff, 0.03 * prev_ratio) << "dim " << dim << " eps " << eps;
+          prev_ratio = diff;
+        }
+        (void) rng;
+      }
+    }
+}
+
+TEST(NeoHookean, PiolaIsEnergyGradient)
+{
+  const Material m = rock(1.0, 0.27, 1.0);
+  for (double g : {1.0, 0.5, 0.0}) {
+    check_nh_piola_is_energy_gradient<3>(gpd::elastic_constants(m, 3, PlaneMode::Strain), g, 0.4, 81);
+    check_nh_piola_is_energy_gradient<2>(gpd::elastic_constants(m, 2, PlaneMode::Strain), g, 0.4, 82);
+    check_nh_piola_is_energy_gradient<2>(gpd::elastic_constants(m, 2, PlaneMode::Stress), g, 0.4, 83);
+  }
+}
+
+TEST(NeoHookean, Objectivity)
+{
+  std::mt19937 rng(91);
+  const Material m = rock(1.0, 0.22, 1.0);
+  const ElasticConstants c = gpd::elastic_constants(m, 3, PlaneMode::Strain);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Mat3 F = random_near_identity<3>(rng, 0.3);
+    const Mat3 R = rotation3(0.3 * trial, 1.0 - 0.1 * trial, 0.7);
+    EXPECT_NEAR(nh_energy<3>(R * F, c), nh_energy<3>(F, c), 1e-13);
+    EXPECT_LT((nh_piola<3>(R * F, c) - R * nh_piola<3>(F, c)).cwiseAbs().maxCoeff(), 1e-13);
+    const Mat3 s = gpd::neohookean_cauchy<3>(F, c), sr = gpd::neohookean_cauchy<3>(R * F, c);
+    EXPECT_LT((sr - R * s * R.transpose()).cwiseAbs().maxCoeff(), 1e-13);
+    EXPECT_LT((s - s.transpose()).cwiseAbs().maxCoeff(), 1e-14);
+  }
+  // a rigid rotation is stress free
+  EXPECT_LT(std::fabs(nh_energy<3>(rotation3(0.7, -1.1, 2.3), c)), 1e-15);
+  for (PlaneMode mode : {PlaneMode::Strain, PlaneMode::Stress}) {
+    const ElasticConstants c2 = gpd::elastic_constants(m, 2, mode);
+    for (int trial = 0; trial < 20; ++trial) {
+      const Mat<2> F = random_near_identity<2>(rng, 0.3);
+      const double th = 0.7 + 0.4 * trial;
+      Mat<2> R;
+      R << std::cos(th), -std::sin(th), std::sin(th), std::cos(th);
+      Mat3 R3 = Mat3::Identity();
+      R3.topLeftCorner<2, 2>() = R;
+      EXPECT_NEAR(nh_energy<2>(R * F, c2), nh_energy<2>(F, c2), 1e-13);
+      const Mat3 s = gpd::neohookean_cauchy<2>(F, c2), sr = gpd::neohookean_cauchy<2>(R * F, c2);
+      EXPECT_LT((sr - R3 * s * R3.transpose()).cwiseAbs().maxCoeff(), 1e-13);
+    }
+  }
+}
+
+// Plane strain is the 3D law with F33 = 1; plane stress the 3D law with F33 such that
+// sigma33 = 0 (eq. 10f), also damaged.
+TEST(NeoHookean, PlaneModesAreEmbedded3D)
+{
+  std::mt19937 rng(95);
+  const Material m = rock(1.0, 0.31, 1.0);
+  const ElasticConstants c3 = gpd::elastic_constants(m, 3, PlaneMode::Strain);
+  const ElasticConstants cs = gpd::elastic_constants(m, 2, PlaneMode::Stress);
+  const ElasticConstants ce = gpd::elastic_constants(m, 2, PlaneMode::Strain);
+  for (double g : {1.0, 0.3}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      const Mat<2> F = random_near_identity<2>(rng, 0.35);
+      if (F.determinant() < 0.3) continue;
+      Mat3 F3 = Mat3::Identity();
+      F3.topLeftCorner<2, 2>() = F;
+      EXPECT_LT((gpd::neohookean_cauchy<2>(F, ce, g) - gpd::neohookean_cauchy<3>(F3, c3, g)).cwiseAbs().maxCoeff(),
+                1e-14);
+      EXPECT_NEAR(nh_energy<2>(F, ce, g), nh_energy<3>(F3, c3, g), 1e-15);
+      Mat<2> P;
+      double w, F33 = 0.0;
+      gpd::neohookean_piola<2>(F, cs, P, w, g, &F33);
+      F3(2, 2) = F33;
+      Mat3 P3;
+      double w3;
+      gpd::neohookean_piola3(F3, c3.lambda3d, c3.mu, g, P3, w3);
+      EXPECT_LT(std::fabs(P3(2, 2)), 1e-13) << "g " << g;
+      EXPECT_LT((P3.topLeftCorner<2, 2>() - P).cwiseAbs().maxCoeff(), 1e-15);
+      EXPECT_EQ(w, w3);
+      EXPECT_EQ(gpd::neohookean_cauchy<2>(F, cs, g)(2, 2), 0.0);
+    }
+  }
+}
+
+// Uniaxial compression to 50 %: the neo-Hookean stress grows monotonically in magnitude (in
+// uniaxial strain and in uniaxial stress, 3D and 2D), while the SVK stress turns back
+// (uniaxial strain: P11 = (lambda + 2 mu) a (a^2 - 1) / 2 peaks at a = 1/sqrt(3)).
+TEST(NeoHookean, UniaxialCompressionMonotoneTo50Percent)
+{
+  const Material m = rock(1.0, 0.25, 1.0);
+  const ElasticConstants c3 = gpd::elastic_constants(m, 3, PlaneMode::Strain);
+  const ElasticConstants cs = gpd::elastic_constants(m, 2, PlaneMode::Stress);
+  double prev_nh = 0.0, prev_svk = 0.0, prev_free = 0.0, prev_ps = 0.0;
+  bool svk_turned = false;
+  double lateral = 1.0;
+  for (int k = 1; k <= 100; ++k) {
+    const double a = 1.0 - 0.005 * k;    // stretch down to 0.5
+    // uniaxial strain: F = diag(a, 1, 1); Cauchy sigma11 = P11 (J = a)
+    Mat3 F = Mat3::Identity();
+    F(0, 0) = a;
+    const double s_nh = gpd::neohookean_cauchy<3>(F, c3)(0, 0);
+    const double s_svk = gpd::svk_cauchy<3>(F, c3)(0, 0);
+    EXPECT_LT(s_nh, prev_nh) << "a " << a;
+    if (s_svk > prev_svk) svk_turned = true;
+    prev_nh = s_nh;
+    prev_svk = s_svk;
+    // uniaxial stress, 3D: lateral stretch b with sigma22 = 0 (bisection)
+    double lo = 0.5, hi = 3.0;
+    for (int it = 0; it < 200; ++it) {
+      const double b = 0.5 * (lo + hi);
+      Mat3 G = Mat3::Identity();
+      G(0, 0) = a;
+      G(1, 1) = G(2, 2) = b;
+      if (gpd::neohookean_cauchy<3>(G, c3)(1, 1) > 0.0)
+        hi = b;
+      else
+        lo = b;
+    }
+    Mat3 G = Mat3::Identity();
+    G(0, 0) = a;
+    G(1, 1) = G(2, 2) = 0.5 * (lo + hi);
+    EXPECT_GE(G(1, 1), lateral - 1e-12);    // the sides bulge monotonically
+    lateral = G(1, 1);
+    const Mat3 sf = gpd::neohookean_cauchy<3>(G, c3);
+    EXPECT_LT(sf(0, 0), prev_free) << "a " << a;
+    prev_free = sf(0, 0);
+    // 2D plane stress, F = diag(a, 1): sigma11 monotone, sigma33 = 0
+    Mat<2> F2 = Mat<2>::Identity();
+    F2(0, 0) = a;
+    const Mat3 sp = gpd::neohookean_cauchy<2>(F2, cs);
+    EXPECT_LT(sp(0, 0), prev_ps) << "a " << a;
+    prev_ps = sp(0, 0);
+  }
+  EXPECT_TRUE(svk_turned);    // the reason for the law
+  // at 50 % uniaxial strain, the hand value sigma11 = mu (a - 1/a) + lambda ln a / a
+  const double l = lam(1.0, 0.25), mu = shear(1.0, 0.25);
+  EXPECT_NEAR(prev_nh, mu * (0.5 - 2.0) + l * std::log(0.5) / 0.5, 1e-14);
+}
+
+// Damaged law: g = 1 is the undamaged law, a fully damaged particle keeps only its compressive
+// volumetric response (as the SVK split, eq. 10e).
+TEST(NeoHookean, DamagedSplit)
+{
+  const Material m = rock(1.0, 0.25, 1.0);
+  const ElasticConstants c = gpd::elastic_constants(m, 3, PlaneMode::Strain);
+  std::mt19937 rng(97);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Mat3 F = random_near_identity<3>(rng, 0.2);
+    Mat3 P1, Pg;
+    double w1, wg;
+    gpd::neohookean_piola3(F, c.lambda3d, c.mu, 1.0, P1, w1);
+    gpd::neohookean_piola3(F, c.lambda3d, c.mu, 1.0 - 1e-15, Pg, wg);    // the split branch
+    EXPECT_LT((P1 - Pg).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_NEAR(w1, wg, 1e-14);
+  }
+  const double e = 1e-2;
+  Mat3 shear = Mat3::Identity();
+  shear(0, 1) = e;
+  EXPECT_LT(gpd::neohookean_cauchy<3>(shear, c, 0.0).cwiseAbs().maxCoeff(), 1e-12);
+  const Mat3 stretch = (1.0 + e) * Mat3::Identity();
+  EXPECT_LT(gpd::neohookean_cauchy<3>(stretch, c, 0.0).cwiseAbs().maxCoeff(), 1e-15);
+  const Mat3 squeeze = (1.0 - e) * Mat3::Identity();
+  EXPECT_LT((gpd::neohookean_cauchy<3>(squeeze, c, 0.0) - gpd::neohookean_cauchy<3>(squeeze, c, 1.0))
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-15);
+  EXPECT_LT(gpd::neohookean_cauchy<3>(squeeze, c, 0.0)(0, 0), 0.0);
+}
+
+TEST(Timestep, StabilityLimitIsSafetyOne)
+{
+  gpd::SolidSettings s;
+  s.h = 1.5e-3;
+  s.dt_safety = 0.3;
+  const gpd::SolidModel model(s, 2, {rock()}, {-1, 0}, gpd::TypePairTable<int>(1, 1));
+  EXPECT_NEAR(model.stability_limit(), model.stable_time_step(0.0) / 0.3, 1e-22);
+  EXPECT_EQ(model.law(), gpd::ElasticLaw::StVenantKirchhoff);
+}
+
+// The solid model picks the law; an inverted particle of the neo-Hookean law (a damaged one:
+// the pair stops the run for an undamaged one) carries no stress and no energy.
+TEST(NeoHookean, SolidModelSelectsTheLaw)
+{
+  gpd::SolidSettings s;
+  s.h = 1.5e-3;
+  const Material m = rock();
+  Mat3 F = Mat3::Identity();
+  F(0, 0) = 0.6;
+  const ElasticConstants c = gpd::elastic_constants(m, 3, PlaneMode::Strain);
+  for (gpd::ElasticLaw law : {gpd::ElasticLaw::StVenantKirchhoff, gpd::ElasticLaw::NeoHookean}) {
+    s.law = law;
+    const gpd::SolidModel model(s, 3, {m}, {-1, 0}, gpd::TypePairTable<int>(1, 1));
+    Mat3 P;
+    double w;
+    model.piola<3>(F, 1, 0.7, P, w);
+    Mat3 Pref;
+    double wref;
+    if (law == gpd::ElasticLaw::NeoHookean) {
+      gpd::neohookean_piola<3>(F, c, Pref, wref, 0.7);
+      EXPECT_TRUE((model.cauchy<3>(F, 1, 0.7) - gpd::neohookean_cauchy<3>(F, c, 0.7)).isZero(0.0));
+    } else {
+      gpd::svk_piola<3>(F, c, Pref, wref, 0.7);
+      EXPECT_TRUE((model.cauchy<3>(F, 1, 0.7) - gpd::svk_cauchy<3>(F, c, 0.7)).isZero(0.0));
+    }
+    EXPECT_TRUE((P - Pref).isZero(0.0));
+    EXPECT_EQ(w, wref);
+    EXPECT_GT(std::fabs(model.cauchy<3>(F, 1, 0.7)(0, 0)), 0.0);
+    Mat3 G = F;
+    G(0, 0) = -0.2;    // inverted
+    model.piola<3>(G, 1, 0.3, P, w);
+    if (law == gpd::ElasticLaw::NeoHookean) {
+      EXPECT_TRUE(P.isZero(0.0));
+      EXPECT_EQ(w, 0.0);
+      EXPECT_TRUE(model.cauchy<3>(G, 1, 0.3).isZero(0.0));
+    } else {
+      EXPECT_TRUE(P.allFinite());    // SVK is defined there (and wrong)
+    }
+  }
 }

@@ -27,11 +27,16 @@
 3. Viscosity dissipates energy and conserves momentum.
 
 4. Stability: white-noise velocities at the default stable step stay bounded for
-   both kernels and hourglass 0, 1, 4; ten times that step blows up and must stop
-   with an ERROR that says to reduce the timestep.
+   both kernels and hourglass 0, 1, 4.  Ten times that step (3 times the limit of
+   stability, eq. 15 with C = 1) is refused at the setup of the run with an ERROR that
+   gives the factor and the step to use (above 2 times the limit every white-noise run
+   blew up).  A step inside the warned band that still blows up (1.2 times the limit with
+   hourglass 4) must stop during the run with an ERROR that names the atom and says to
+   reduce the timestep, not go on with NaN or a shattered body.
 """
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -249,9 +254,22 @@ def test_default_step_is_stable_for_white_noise(make_lmp, testrock, kernel, hg):
     assert abs(ratio - 1.0) < 0.1
 
 
+def test_far_too_large_step_is_refused_at_setup(make_lmp, testrock):
+    """Ten times the default step (3 x the limit of stability): ERROR at the setup of the
+    run, with the factor and the stable step to use (doc/pair_gpd_bond.rst, stability checks)."""
+    with pytest.raises(Exception) as info:
+        white_noise_run(make_lmp, testrock, "cubic", 1.0, 3.0, 3000)
+    msg = str(info.value)
+    assert "ERROR" in msg and "is 3 times the limit of stability" in msg, msg
+    assert "set 'timestep' to at most the stable time step" in msg, msg
+
+
 def test_blow_up_is_reported(make_lmp, testrock):
-    """Ten times the default step (3 x the nominal limit): the run is unstable and must
-    stop with an ERROR that tells to reduce the timestep, not go on with NaN."""
-    ratio, exc = white_noise_run(make_lmp, testrock, "cubic", 1.0, 3.0, 3000)
+    """1.2 times the limit with hourglass 4 (only a WARNING at setup) blows up within a few
+    dozen steps: the run must stop with an ERROR that names the atom and tells to reduce the
+    timestep, not go on with NaN."""
+    ratio, exc = white_noise_run(make_lmp, testrock, "cubic", 4.0, 1.2, 3000)
     assert exc is not None, f"no error; E_end/E_0 = {ratio}"
-    assert "ERROR" in str(exc) and "reduce the timestep" in str(exc), str(exc)
+    msg = str(exc)
+    assert "ERROR" in msg and "reduce the timestep" in msg and "has blown up" in msg, msg
+    assert re.search(r"atom \d+ (moved|is inverted|has a non-finite)", msg), msg

@@ -169,6 +169,40 @@ def test_bad_plane_mode(make_lmp):
                  r"plane must be 'strain' or 'stress'")
 
 
+def test_unknown_elastic_law(make_lmp):
+    expect_error(make_lmp, base() + "pair_style gpd/bond 0.0015 law mooney\n",
+                 r"unknown elastic law 'mooney'; use svk or neohookean")
+
+
+# ---- loud failure: a run that blows up stops with an ERROR naming the cause ------------
+
+@pytest.mark.parametrize("law", ["svk", "neohookean"])
+def test_inverted_particle_stops_the_run(make_lmp, law):
+    """A mirrored block (x -> -x after the bonds are made) has det F = -1 everywhere."""
+    lmp = make_lmp()
+    lmp.commands_string(base() + f"pair_style gpd/bond 0.0015 law {law}\n"
+                        f"pair_coeff * * {gpdtest.ROCK_FILE} granite\ntimestep 1e-8\nrun 0\n")
+    x = lmp.numpy.extract_atom("x")
+    x[:lmp.extract_global("nlocal"), 0] *= -1.0
+    with pytest.raises(Exception, match=r"is inverted \(det F = -1 <= 0\)") as info:
+        lmp.command("run 0")
+    msg = str(info.value)
+    assert "ERROR" in msg and "reduce the timestep" in msg
+    assert ("law neohookean" in msg) == (law == "svk"), msg
+
+
+def test_particle_moving_too_far_stops_the_run(make_lmp):
+    """|v| dt above h/2: a particle would cross its neighbours within a step."""
+    lmp = make_lmp()
+    lmp.commands_string(base() + "pair_style gpd/bond 0.0015\n"
+                        f"pair_coeff * * {gpdtest.ROCK_FILE} granite\ntimestep 1e-8\nrun 0\n")
+    lmp.numpy.extract_atom("v")[5, 0] = 8e4       # 8e-4 m per step > 0.5 h = 7.5e-4 m
+    with pytest.raises(Exception, match=r"moved 0.0008 in one step on step 0 \(\|v\| = 80000, more "
+                                        r"than 0.5 h = 0.00075\): the run has blown up") as info:
+        lmp.command("run 1")
+    assert "reduce the timestep" in str(info.value)
+
+
 def test_plane_stress_in_3d(make_lmp):
     expect_error(make_lmp, base(dim=3) + "pair_style gpd/bond 0.0015 plane stress\n",
                  r"'plane stress' applies to dimension 2 only")

@@ -148,3 +148,26 @@ run {M_STEPS}
     dv_rel = np.max(np.abs(ea[:, 3:5] - eb[:, 3:5])) / np.max(np.abs(vel))
     print(f"restart 1 -> 2 ranks: max rel diff positions {dx_rel:.1e}, velocities {dv_rel:.1e}")
     assert dx_rel < 1e-10 and dv_rel < 1e-10
+
+
+@pytest.mark.parametrize("law", ["svk", "neohookean"])
+def test_elastic_law_is_restored(make_lmp, testrock, tmp_path, law):
+    """The pair's law keyword goes into the restart file: after read_restart (no pair_style
+    line) the setup reports the same law and the stress is that law's."""
+    mat = testrock(rho=RHO, E=E_MOD, nu=NU)
+    lmp = make_lmp()
+    lmp.commands_string(gpdtest.block_input(2, (6, 6), mat, dx=DX, rho=RHO, pair_options=f"law {law}"))
+    lmp.commands_string(f"timestep 1e-9\nrun 0\nwrite_restart {tmp_path / 'law.restart'}\n")
+    log = tmp_path / "log.read"
+    other = make_lmp(log=log)
+    other.commands_string(gpdtest.plugin_header() + f"read_restart {tmp_path / 'law.restart'}\n"
+                          "compute s all gpd/atom sxx\nrun 0\n")
+    other.numpy.extract_atom("x")[:other.extract_global("nlocal"), 0] *= 0.7    # F = diag(0.7, 1)
+    other.command("run 0")
+    assert f"kernel cubic, law {law}," in gpdtest.log_text(log)
+    sxx = gpdtest.compute_array(other, "s", 1)
+    lam, mu = gpdtest.lame(E_MOD, NU)
+    a = 0.7
+    ref = (mu * (a - 1 / a) + lam * np.log(a) / a if law == "neohookean"
+           else a * (lam + 2 * mu) * 0.5 * (a * a - 1))
+    assert np.allclose(sxx, ref, rtol=1e-9), (sxx[:3], ref)

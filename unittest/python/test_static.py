@@ -34,11 +34,11 @@ STRAIN = 1e-4
 TOL = 0.01
 
 
-def uniaxial(make_lmp, testrock, dim, nu, plane="strain"):
+def uniaxial(make_lmp, testrock, dim, nu, plane="strain", law="svk"):
     mat = testrock(rho=RHO, E=E_MOD, nu=nu)
     n = (20, 40) if dim == 2 else (6, 18, 6)
     ny = n[1]
-    opts = f"plane {plane}" if dim == 2 else ""
+    opts = (f"plane {plane}" if dim == 2 else "") + f" law {law}"
     lmp = make_lmp()
     lmp.commands_string(gpdtest.block_input(dim, n, mat, dx=DX, rho=RHO, pair_options=opts))
 
@@ -114,3 +114,16 @@ def test_uniaxial_compression_moduli(make_lmp, testrock, dim, plane, nu):
     assert abs(e_err) < TOL, msg
     assert abs(nu_err) < TOL, msg
     assert abs(s_ratio - 1.0) < TOL, msg
+
+
+@pytest.mark.parametrize("dim,plane", [(2, "stress"), (3, "strain")])
+def test_neohookean_small_strain_moduli(make_lmp, testrock, dim, plane):
+    """law neohookean has the same lambda, mu: at strain 1e-4 it gives the same E and nu as
+    the default law to O(strain) (here 1e-3 relative), within 1 % of the input."""
+    e_n, nu_n, s_n, _ = uniaxial(make_lmp, testrock, dim, 0.2, plane, "neohookean")
+    e_s, nu_s, _, _ = uniaxial(make_lmp, testrock, dim, 0.2, plane, "svk")
+    msg = (f"{dim}D {plane}: neohookean E {e_n / E_MOD - 1:+.3%} nu {nu_n / 0.2 - 1:+.3%}; "
+           f"svk E {e_s / E_MOD - 1:+.3%} nu {nu_s / 0.2 - 1:+.3%}")
+    print(msg)
+    assert abs(e_n / e_s - 1.0) < 1e-3 and abs(nu_n / nu_s - 1.0) < 1e-3, msg
+    assert abs(e_n / E_MOD - 1.0) < TOL and abs(nu_n / 0.2 - 1.0) < TOL and abs(s_n - 1.0) < TOL, msg

@@ -1,16 +1,28 @@
-// St Venant-Kirchhoff elasticity in total-Lagrangian form (doc/theory.rst, eqs. 7-10):
+// The elastic laws of pair_style gpd/bond in total-Lagrangian form (doc/theory.rst §2.5).
+// St Venant-Kirchhoff (eqs. 7-10, the default, `law svk`):
 // Green strain E = (F^T F - I)/2, S = lambda tr(E) I + 2 mu E, P = F S, sigma = P F^T / J.
 // In 2D the law acts on the in-plane block; plane strain keeps E33 = 0, plane stress keeps
 // S33 = 0, which is the same in-plane law with lambda* = 2 lambda mu / (lambda + 2 mu).
+// Compressible neo-Hookean (eqs. 10d-10f, `law neohookean`):
+// W = mu/2 (I1 - 3 - 2 ln J) + lambda/2 (ln J)^2, P = mu (F - F^-T) + lambda ln J F^-T; the
+// same lambda, mu at small strain, and stable in large compression (W -> inf as J -> 0).
 #ifndef GPD_CORE_ELASTIC_H
 #define GPD_CORE_ELASTIC_H
 
 #include "material.h"
 #include "types.h"
 
+#include <string>
+
 namespace gpd {
 
 enum class PlaneMode { Strain, Stress };
+
+enum class ElasticLaw { StVenantKirchhoff, NeoHookean };
+
+// "svk" or "neohookean" (pair_style keyword `law`); false for any other word
+bool parse_elastic_law(const std::string &word, ElasticLaw &law);
+const char *elastic_law_name(ElasticLaw law);
 
 struct ElasticConstants {
   double lambda = 0.0;    // effective first Lame constant for the dimension/plane mode
@@ -61,6 +73,28 @@ inline void svk_piola(const Mat<D> &F, const ElasticConstants &c, Mat<D> &P, dou
 
 // Full 3x3 Cauchy stress of a particle with deformation gradient F (D x D).
 template <int D> Mat3 svk_cauchy(const Mat<D> &F, const ElasticConstants &c, double g = 1.0);
+
+// ---- compressible neo-Hookean (theory eqs. 10d-10f) ----------------------------------
+//
+// The 3D law on a 3x3 F with J = det F > 0 (theory eq. 10d):
+//   W = mu/2 (I1 - 3 - 2 ln J) + lambda/2 (ln J)^2,   P = mu (F - F^-T) + lambda ln J F^-T,
+// with I1 = tr(F^T F) and the 3D lambda. Damaged (eq. 10e, g = 1 - D as for SVK): W splits
+// into a deviatoric part W_dev = mu/2 (I1 - 3 J^(2/3)) >= 0 and the volumetric part
+// W_vol(J) = W(J^(1/3) I); W_g = g W_dev + g W_vol for J > 1 and g W_dev + W_vol for J <= 1
+// (compression kept), so g = 1 is the law above. Returns false, with P and W set to NaN, if
+// J <= 0 or F is not finite (an inverted particle: the caller stops the run).
+bool neohookean_piola3(const Mat3 &F, double lambda, double mu, double g, Mat3 &P, double &energy_density);
+
+// The law of dimension D: 3D as above; 2D plane strain is the 3D law with F33 = 1; 2D plane
+// stress is the 3D law with F33 > 0 the root of P33 = 0 (eq. 10f; found by a safeguarded
+// Newton iteration), whose in-plane block of P is dW/dF of the reduced energy. F33 returns the
+// out-of-plane stretch (1 in 3D and plane strain). Uses c.lambda3d and c.mu.
+template <int D>
+bool neohookean_piola(const Mat<D> &F, const ElasticConstants &c, Mat<D> &P, double &energy_density, double g = 1.0,
+                      double *F33 = nullptr);
+
+// Full 3x3 Cauchy stress sigma = P F^T / J of the neo-Hookean law (NaN if J <= 0).
+template <int D> Mat3 neohookean_cauchy(const Mat<D> &F, const ElasticConstants &c, double g = 1.0);
 
 }    // namespace gpd
 

@@ -28,4 +28,9 @@ double SolidModel::stable_time_step(double vmax) const
   return s_.dt_safety * s_.h / (max_wave_speed() * std::sqrt(1.0 + 0.25 * s_.c_hourglass) + vmax);
 }
 
+double SolidModel::stability_limit() const
+{
+  return s_.h / (max_wave_speed() * std::sqrt(1.0 + 0.25 * s_.c_hourglass));
+}
+
 }    // namespace gpd

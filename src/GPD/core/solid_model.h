@@ -26,6 +26,7 @@ struct SolidSettings {
   double c_hourglass = 1.0;                    // eq. 14
   double alpha_viscosity = 0.0;                // eq. 16
   double dt_safety = 0.3;                      // C of eq. 15
+  ElasticLaw law = ElasticLaw::StVenantKirchhoff;    // eqs. 7-10c, or neo-Hookean eqs. 10d-10f
 };
 
 class SolidModel {
@@ -68,15 +69,26 @@ class SolidModel {
         gpd::hourglass_stiffness(s_.c_hourglass, mi->youngs, mj->youngs, measure_i, measure_j, kernel_.value(r0), r0);
   }
 
-  // First Piola-Kirchhoff stress and energy density of the damaged law (eqs. 9, 10a).
+  ElasticLaw law() const { return s_.law; }
+  // First Piola-Kirchhoff stress and energy density of the damaged law (eqs. 9, 10a; neo-Hookean
+  // eqs. 10d-10e). The neo-Hookean law is not defined for det F <= 0: such a particle (the pair
+  // stops the run for an undamaged one, g = 1; a damaged one in a crushed zone may invert)
+  // carries no stress and no energy, as a free fragment does.
   template <int D> void piola(const Mat<D> &F, int type, double g, Mat<D> &P, double &energy_density) const
   {
-    svk_piola<D>(F, elastic_[type_material_[type]], P, energy_density, g);
+    if (s_.law == ElasticLaw::StVenantKirchhoff) {
+      svk_piola<D>(F, elastic_[type_material_[type]], P, energy_density, g);
+    } else if (!neohookean_piola<D>(F, elastic_[type_material_[type]], P, energy_density, g)) {
+      P.setZero();
+      energy_density = 0.0;
+    }
   }
-  // Full 3x3 Cauchy stress (eq. 10).
+  // Full 3x3 Cauchy stress (eq. 10); zero for an inverted particle of the neo-Hookean law.
   template <int D> Mat3 cauchy(const Mat<D> &F, int type, double g) const
   {
-    return svk_cauchy<D>(F, elastic_[type_material_[type]], g);
+    if (s_.law == ElasticLaw::StVenantKirchhoff) return svk_cauchy<D>(F, elastic_[type_material_[type]], g);
+    if (!(F.determinant() > 0.0)) return Mat3::Zero();
+    return neohookean_cauchy<D>(F, elastic_[type_material_[type]], g);
   }
 
   // Artificial viscosity on a bond (eq. 16) with the mean density and P-wave speed of its ends.
@@ -93,6 +105,14 @@ class SolidModel {
   double max_wave_speed() const;
   // eq. 15: C h / (c_p sqrt(1 + c_hg / 4) + |v|max)
   double stable_time_step(double vmax) const;
+  // the limit of stability: eq. 15 with C = 1 and |v|max = 0, h / (c_p sqrt(1 + c_hg / 4))
+  double stability_limit() const;
+  // a time step above this many times stability_limit() is refused at setup: white-noise runs
+  // (2D and 3D, both kernels) blew up from 1.8-2.0 times it with hourglass 0 and 1, from 1.1
+  // times with hourglass 4 (doc/pair_gpd_bond.rst, "Stability checks")
+  static constexpr double kTimestepErrorFactor = 2.0;
+  // a particle moving more than this fraction of h in one step stops the run
+  static constexpr double kMaxStepFraction = 0.5;
 
  private:
   SolidSettings s_;
