@@ -20,6 +20,7 @@
 #include "modify.h"
 #include "update.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <dlfcn.h>
@@ -472,17 +473,19 @@ template <int D> void PairGPDBond::compute_dim()
 
   // pass 1: deformation gradient, eq. (6); fragments and non-GPD particles carry F = I.
   // Loud failure (doc/pair_gpd_bond.rst, "Stability checks"): a GPD particle that moved more
-  // than kMaxStepFraction h in the last step (|v| dt, velocity Verlet), a particle with stress
+  // than kMaxStepFraction h in the last step (|v| dt, velocity Verlet) or moves faster than
+  // kMaxSpeedFraction c_p (fragments launched by a failure), a particle with stress
   // whose F is not finite, or an undamaged one (g_i = 1: no bond broken by damage) that is
   // inverted (det F <= 0) stops the run. Damaged particles in crushed zones may invert in
   // legitimate fracture; they are left alone.
-  const double step_limit = gpd::SolidModel::kMaxStepFraction * params.h;
-  const double step_limit_sq = update->dt > 0.0 ? step_limit * step_limit / (update->dt * update->dt) : HUGE_VAL;
+  const double speed_limit = std::min(update->dt > 0.0 ? gpd::SolidModel::kMaxStepFraction * params.h / update->dt : HUGE_VAL,
+                                      gpd::SolidModel::kMaxSpeedFraction * solid->max_wave_speed());
+  const double speed_limit_sq = speed_limit * speed_limit;
   for (int i = 0; i < nlocal; i++) {
     const bool gpd_particle = solid->has_material(type[i]);
     if (gpd_particle) {
       const double v2 = v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2];
-      if (!(v2 <= step_limit_sq)) moved_too_far(i, std::sqrt(v2));
+      if (!(v2 <= speed_limit_sq)) moved_too_far(i, std::sqrt(v2));
     }
     fragment[i] = !gpd_particle || bonds->flag(i, fragment_mask);
     if (fragment[i]) {
@@ -548,12 +551,14 @@ template <int D> void PairGPDBond::compute_dim()
 
 void PairGPDBond::moved_too_far(int i, double speed)
 {
+  const double cp = solid->max_wave_speed();
   error->one(FLERR,
-             "pair gpd/bond: atom {} moved {:.6g} in one step on step {} (|v| = {:.6g}, more than {} h = "
-             "{:.6g}): the run has blown up; reduce the timestep (the stable time step at the start of "
-             "the run was {:.6g}) or the loading rate{}",
+             "pair gpd/bond: atom {} moved {:.6g} in one step on step {} (|v| = {:.6g}; the limits are {} h "
+             "= {:.6g} per step and {} c_p = {:.6g}): the run has blown up; reduce the timestep (the "
+             "stable time step at the start of the run was {:.6g}) or the loading rate{}",
              atom->tag[i], speed * update->dt, update->ntimestep, speed, gpd::SolidModel::kMaxStepFraction,
-             gpd::SolidModel::kMaxStepFraction * params.h, dt_stable,
+             gpd::SolidModel::kMaxStepFraction * params.h, gpd::SolidModel::kMaxSpeedFraction,
+             gpd::SolidModel::kMaxSpeedFraction * cp, dt_stable,
              params.law == gpd::ElasticLaw::StVenantKirchhoff
                  ? "; under large compression use 'law neohookean' ('law svk' collapses beyond ~20-40 % strain)"
                  : "");

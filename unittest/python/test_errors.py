@@ -197,8 +197,9 @@ def test_particle_moving_too_far_stops_the_run(make_lmp):
     lmp.commands_string(base() + "pair_style gpd/bond 0.0015\n"
                         f"pair_coeff * * {gpdtest.ROCK_FILE} granite\ntimestep 1e-8\nrun 0\n")
     lmp.numpy.extract_atom("v")[5, 0] = 8e4       # 8e-4 m per step > 0.5 h = 7.5e-4 m
-    with pytest.raises(Exception, match=r"moved 0.0008 in one step on step 0 \(\|v\| = 80000, more "
-                                        r"than 0.5 h = 0.00075\): the run has blown up") as info:
+    with pytest.raises(Exception, match=r"moved 0.0008 in one step on step 0 \(\|v\| = 80000; the limits "
+                                        r"are 0.5 h = 0.00075 per step and 0.5 c_p = 2822.16\): the run "
+                                        r"has blown up") as info:
         lmp.command("run 1")
     assert "reduce the timestep" in str(info.value)
 
@@ -319,3 +320,19 @@ def test_deleted_atoms_after_bonds(make_lmp, compress, pattern):
         "pair_style gpd/bond 0.0015\npair_coeff * * rock.gpd granite\nrun 0\n"
         f"group one id 10\ndelete_atoms group one compress {compress}\nrun 0\n")
     expect_error(make_lmp, text, pattern)
+
+
+def test_particle_faster_than_half_the_wave_speed_stops_the_run(make_lmp):
+    """|v| above c_p / 2 (granite: 2822 m/s), although it moves only 3e-5 m per step."""
+    lmp = make_lmp()
+    lmp.commands_string(base() + "pair_style gpd/bond 0.0015\n"
+                        f"pair_coeff * * {gpdtest.ROCK_FILE} granite\ntimestep 1e-8\nrun 0\n")
+    lmp.numpy.extract_atom("v")[5, 1] = 3000.0
+    with pytest.raises(Exception, match=r"\(\|v\| = 3000; the limits are 0.5 h = 0.00075 per step and "
+                                        r"0.5 c_p = 2822.16\): the run has blown up"):
+        lmp.command("run 1")
+    lmp = make_lmp()
+    lmp.commands_string(base() + "pair_style gpd/bond 0.0015\n"
+                        f"pair_coeff * * {gpdtest.ROCK_FILE} granite\ntimestep 1e-8\nrun 0\n")
+    lmp.numpy.extract_atom("v")[5, 1] = 2800.0          # below: a fast fragment, no error
+    lmp.command("run 1")

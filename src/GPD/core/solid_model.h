@@ -111,8 +111,11 @@ class SolidModel {
   // (2D and 3D, both kernels) blew up from 1.8-2.0 times it with hourglass 0 and 1, from 1.1
   // times with hourglass 4 (doc/pair_gpd_bond.rst, "Stability checks")
   static constexpr double kTimestepErrorFactor = 2.0;
-  // a particle moving more than this fraction of h in one step stops the run
+  // a particle moving more than this fraction of h in one step, or faster than this fraction
+  // of the largest P-wave speed, stops the run (no elastic or fracture process of the solid
+  // gives particle speeds near c_p: behind a wave |v| = |sigma| / (rho c_p))
   static constexpr double kMaxStepFraction = 0.5;
+  static constexpr double kMaxSpeedFraction = 0.5;
 
  private:
   SolidSettings s_;
