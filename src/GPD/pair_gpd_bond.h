@@ -113,6 +113,8 @@ class PairGPDBond : public Pair {
   double mass_of(int i) const;
   void check_masses();
   std::string read_material_file(const std::string &file, std::string &where, std::string &text);
+  [[noreturn]] void moved_too_far(int i, double speed);
+  [[noreturn]] void inverted_particle(int i, double J, bool inverted);
 };
 
 }    // namespace LAMMPS_NS
