@@ -40,8 +40,9 @@ Set-up (both dimensions):
   * The joint passes `joff` = 0.25 dx beside the centre, so that it does not run exactly
     through a row of particles (at beta = 45 deg through the centre it would).  The 3D sweep
     is run at joff 0.25 and 0.5 dx: the 3D results depend on where the plane cuts the
-    lattice (a check scans joff), and at 0.25 dx the mu = 0 runs at beta 50 and 60 blow up
-    (particles at the prism's x = 0 edge, 0.07 dx from the plane, are ejected).
+    lattice (a check scans joff); at 0.25 dx the mu = 0 runs at beta 50 and 60 blew up
+    (particles at the prism's x = 0 edge, 0.07 dx from the plane, were ejected) until the
+    contact's overlap term became a velocity target (18 Dec): now (s1 - s3)/s3 = 0.027, 0.042.
   * strain_end: 2.5 x the elastic strain at slip, (sigma_1 - sigma_3)_Jaeger / E' (E' = E /
     (1 - nu^2) in plane strain, E in 3D), at least 0.001; locked cases: the strain of an
     elastic (sigma_1 - sigma_3) = 10 sigma_3; mu = 0: max(0.002, 15 rate H / c_p), about six
