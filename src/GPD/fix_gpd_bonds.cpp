@@ -138,7 +138,10 @@ void FixGPDBonds::build_index()
     for (int k = 0; k < npartner[i]; k++) {
       int j = atom->map(partner[i][k]);
       if (j < 0) {
-        if (intact(i, k) && !missing) {
+        // an atom without stress of its own (a fragment) may lose sight of a partner: the bond
+        // is left out while the partner is out of reach (its partner, if it has stress, still
+        // needs this atom and reports it)
+        if (intact(i, k) && !missing && !(state[i] & stressless_mask)) {
           missing = true;
           miss_i = atom->tag[i];
           miss_j = partner[i][k];

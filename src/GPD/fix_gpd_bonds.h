@@ -96,6 +96,10 @@ class FixGPDBonds : public Fix {
   // last sent by communicate_reference()): pairs of bonded types that are not, never had a bond.
   bool within_bond_reach(int i, int j) const;
 
+  // atoms with this flag (the pair's fragments) carry no stress of their own: an intact bond
+  // of theirs whose partner is beyond the ghost cutoff is left out instead of an error
+  void set_stressless_flag(int mask) { stressless_mask = mask; }
+
   bool flag(int i, int mask) const { return state[i] & mask; }
   void set_flag(int i, int mask) { state[i] |= mask; }
   void clear_flag(int i, int mask) { state[i] &= ~mask; }
@@ -145,6 +149,7 @@ class FixGPDBonds : public Fix {
   double prd0[3];    // box lengths when the bonds were created (periodic images)
   double nbroken[3], uncommitted[3];    // global counts by gpd::BreakReason, this rank's uncommitted ones
   bool any_deferred;                    // this rank has deferred breaks to apply
+  int stressless_mask = 0;
   std::string fallback_contact;
 
   int maxbond;    // slots per atom, the same on every rank

@@ -369,6 +369,7 @@ void PairGPDBond::init_style()
   col_stiffness = bonds->add_atom_column("stiffness", 1, 1.0);
   stale_mask = bonds->add_atom_flag("correction_stale", true);
   fragment_mask = bonds->add_atom_flag("fragment", false);
+  bonds->set_stressless_flag(fragment_mask);
   cache_stamp = -1;
   // no perpetual neighbor list: bonded work walks the bond lists (the bond store asks for
   // an occasional list once, to create the bonds)

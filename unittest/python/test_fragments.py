@@ -12,8 +12,9 @@ stiffness, and matter cannot pass through a platen): no particle of the specimen
 platens' width lies beyond a platen at any output; the stress on the upper platen (its
 setforce reaction plus the contact reactions, which a prescribed particle only reports) stays
 positive over the last fifth of the strain; the specimen is broken (more than 40 % of its
-bonds).  Without the never-bonded contact the stress falls to about zero after
-fragmentation and particles pass the platens (measured: 10 by 47 % strain).
+bonds); the same run on 2 ranks ends in the same state, bitwise.  Without the never-bonded
+contact the stress falls to about zero after fragmentation and particles pass the platens
+(measured: 10 by 47 % strain).
 """
 
 import re
@@ -70,14 +71,24 @@ variable ke equal ke
 thermo_style custom step v_eps v_stress f_dmg[1] f_dmg[2] c_npass f_fric[2] f_fric[3] ke
 thermo 250
 run $(floor(v_strain*v_L0/(2*v_v*dt)))
+write_dump all custom final.dump id x y vx vy modify sort id format float %.17g
 """
 
 
-def test_fragmented_specimen_keeps_a_stress_and_the_platens_tight(tmp_path):
+def run(tmp_path, nprocs):
     (tmp_path / "in.frag").write_text(gpdtest.plugin_header() + INPUT.replace("@ROCK@", str(gpdtest.ROCK_FILE)))
-    res = gpdtest.run_lmp("in.frag", tmp_path, timeout=600)
+    res = gpdtest.run_lmp("in.frag", tmp_path, nprocs=nprocs, timeout=600)
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-2000:]
-    log = gpdtest.log_text(tmp_path / "log.lammps")
+    return gpdtest.log_text(tmp_path / "log.lammps"), (tmp_path / "final.dump").read_text()
+
+
+def test_fragmented_specimen_keeps_a_stress_and_the_platens_tight(tmp_path):
+    log, final = run(tmp_path, 1)
+    # on 2 ranks the same, bitwise: the never-bonded pairs across the ranks' boundary, found
+    # with the ghosts' reference positions, and the intact bonds of fragments whose partners
+    # drift beyond the ghost cutoff (they carry no stress; that was an ERROR on 2 ranks)
+    _, final2 = run(tmp_path, 2)
+    assert final2 == final
     nbonds = int(re.search(r"created (\d+) virtual bonds", log).group(1))
     rows = [line.split() for line in log.splitlines()
             if re.match(r"^\s+\d+\s+[-0-9.e]+\s+[-0-9.e]+", line)]
