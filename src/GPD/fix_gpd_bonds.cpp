@@ -431,6 +431,13 @@ void FixGPDBonds::break_bond(int i, int k, gpd::BreakReason why, bool deferred)
   if (deferred) {
     bits[i][k] |= gpd::break_bits(why) | gpd::bond_bits::kPending;
     any_deferred = true;
+    // the atoms to visit when the breaks are applied, valid while the local indices are
+    // (until the next reneighbouring: then every atom is scanned)
+    if (deferred_stamp != stamp) {
+      deferred_atoms.clear();
+      deferred_stamp = stamp;
+    }
+    if (deferred_atoms.empty() || deferred_atoms.back() != i) deferred_atoms.push_back(i);
   } else {
     bits[i][k] = (bits[i][k] & ~gpd::bond_bits::kIntact) | gpd::break_bits(why);
   }
@@ -446,12 +453,20 @@ void FixGPDBonds::apply_deferred_breaks()
   any_deferred = false;
   constexpr int mask = gpd::bond_bits::kPending | gpd::bond_bits::kIntact;
   const int changed = change_mask();
-  for (int i = 0; i < atom->nlocal; i++)
+  auto apply = [&](int i) {
     for (int k = 0; k < npartner[i]; k++)
       if (bits[i][k] & gpd::bond_bits::kPending) {
         bits[i][k] &= ~mask;
         state[i] |= changed;
       }
+  };
+  // the atoms that broke bonds since the last reneighbouring; after one (atoms moved, or
+  // came from a restart file with waiting breaks) all of them
+  if (deferred_stamp == stamp)
+    for (const int i : deferred_atoms) apply(i);
+  else
+    for (int i = 0; i < atom->nlocal; i++) apply(i);
+  deferred_atoms.clear();
 }
 
 void FixGPDBonds::commit_breaks()

@@ -149,6 +149,8 @@ class FixGPDBonds : public Fix {
   double prd0[3];    // box lengths when the bonds were created (periodic images)
   double nbroken[3], uncommitted[3];    // global counts by gpd::BreakReason, this rank's uncommitted ones
   bool any_deferred;                    // this rank has deferred breaks to apply
+  std::vector<int> deferred_atoms;      // local atoms with deferred breaks, at deferred_stamp
+  int deferred_stamp = -1;
   int stressless_mask = 0;
   std::string fallback_contact;
 

@@ -53,6 +53,20 @@ Mat3 rotation3(double a, double b, double c)
       .toRotationMatrix();
 }
 
+// dW/dF by central differences of step h
+template <int D, class Energy> Mat<D> energy_gradient_fd(const Energy &W, const Mat<D> &F, double h)
+{
+  Mat<D> G;
+  for (int a = 0; a < D; ++a)
+    for (int b = 0; b < D; ++b) {
+      Mat<D> Fp = F, Fm = F;
+      Fp(a, b) += h;
+      Fm(a, b) -= h;
+      G(a, b) = (W(Fp) - W(Fm)) / (2.0 * h);
+    }
+  return G;
+}
+
 template <int D> double energy(const Mat<D> &F, const ElasticConstants &c)
 {
   Mat<D> P;
@@ -461,15 +475,8 @@ template <int D> void check_damaged_piola_is_energy_gradient(const ElasticConsta
     Mat<D> P;
     double w;
     gpd::svk_piola<D>(F, c, P, w, g);
-    const double hstep = 1e-7;
-    for (int a = 0; a < D; ++a)
-      for (int b = 0; b < D; ++b) {
-        Mat<D> Fp = F, Fm = F;
-        Fp(a, b) += hstep;
-        Fm(a, b) -= hstep;
-        const double num = (damaged_energy<D>(Fp, c, g) - damaged_energy<D>(Fm, c, g)) / (2 * hstep);
-        EXPECT_NEAR(P(a, b), num, 2e-6 * c.mu) << "D " << D << " g " << g;
-      }
+    const Mat<D> num = energy_gradient_fd<D>([&](const Mat<D> &G) { return damaged_energy<D>(G, c, g); }, F, 1e-7);
+    EXPECT_LT((P - num).cwiseAbs().maxCoeff(), 2e-6 * c.mu) << "D " << D << " g " << g;
   }
 }
 
@@ -552,14 +559,6 @@ template <int D> Mat<D> nh_piola(const Mat<D> &F, const ElasticConstants &c, dou
   return P;
 }
 
-template <int D> Mat<D> svk_piola_of(const Mat<D> &F, const ElasticConstants &c)
-{
-  Mat<D> P;
-  double w;
-  gpd::svk_piola<D>(F, c, P, w);
-  return P;
-}
-
 // P = dW/dF by central differences, at moderate and large deformations
 template <int D> void check_nh_piola_is_energy_gradient(const ElasticConstants &c, double g, double amp, int seed)
 {
@@ -568,16 +567,9 @@ template <int D> void check_nh_piola_is_energy_gradient(const ElasticConstants &
     const Mat<D> F = random_near_identity<D>(rng, amp);
     if (F.determinant() < 0.2) continue;
     const Mat<D> P = nh_piola<D>(F, c, g);
-    const double hstep = 1e-6;
-    for (int a = 0; a < D; ++a)
-      for (int b = 0; b < D; ++b) {
-        Mat<D> Fp = F, Fm = F;
-        Fp(a, b) += hstep;
-        Fm(a, b) -= hstep;
-        const double fd = (nh_energy<D>(Fp, c, g) - nh_energy<D>(Fm, c, g)) / (2.0 * hstep);
-        EXPECT_NEAR(P(a, b), fd, 1e-6 * (1.0 + P.cwiseAbs().maxCoeff()))
-            << "D " << D << " g " << g << " mode " << int(c.mode) << " (" << a << "," << b << ")";
-      }
+    const Mat<D> fd = energy_gradient_fd<D>([&](const Mat<D> &G) { return nh_energy<D>(G, c, g); }, F, 1e-6);
+    EXPECT_LT((P - fd).cwiseAbs().maxCoeff(), 1e-6 * (1.0 + P.cwiseAbs().maxCoeff()))
+        << "D " << D << " g " << g << " mode " << int(c.mode);
   }
 }
 
@@ -637,15 +629,15 @@ TEST(NeoHookean, SmallStrainAgreesWithSvk)
           if (dim == 3) {
             std::mt19937 r2(100 + trial);
             const Mat3 F = random_near_identity<3>(r2, eps);
-            diff = (nh_piola<3>(F, c) - svk_piola_of<3>(F, c)).cwiseAbs().maxCoeff();
-            size = svk_piola_of<3>(F, c).cwiseAbs().maxCoeff();
+            diff = (nh_piola<3>(F, c) - piola<3>(F, c)).cwiseAbs().maxCoeff();
+            size = piola<3>(F, c).cwiseAbs().maxCoeff();
             const Mat3 sn = gpd::neohookean_cauchy<3>(F, c), ss = gpd::svk_cauchy<3>(F, c);
             EXPECT_LT((sn - ss).cwiseAbs().maxCoeff(), 10.0 * eps * eps);
           } else {
             std::mt19937 r2(200 + trial);
             const Mat<2> F = random_near_identity<2>(r2, eps);
-            diff = (nh_piola<2>(F, c) - svk_piola_of<2>(F, c)).cwiseAbs().maxCoeff();
-            size = svk_piola_of<2>(F, c).cwiseAbs().maxCoeff();
+            diff = (nh_piola<2>(F, c) - piola<2>(F, c)).cwiseAbs().maxCoeff();
+            size = piola<2>(F, c).cwiseAbs().maxCoeff();
             const Mat3 sn = gpd::neohookean_cauchy<2>(F, c), ss = gpd::svk_cauchy<2>(F, c);
             EXPECT_LT((sn - ss).cwiseAbs().maxCoeff(), 10.0 * eps * eps);
           }

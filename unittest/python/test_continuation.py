@@ -37,22 +37,37 @@ atom_modify map array sort 20 0.0
 
 HEAD_3D = HEAD_2D.replace("dimension 2", "dimension 3").replace("boundary s s p", "boundary s s s")
 
-COMPRESSION_2D = f"""{HEAD_2D}lattice sq 1e-3
-region box block 0 16 0 24 -0.5 0.5
+
+def granite_block(n, grip):
+    """A granite block of n particles per direction (dx = 1 mm, h = 1.5 dx) with end layers of
+    `grip` rows along the last direction (groups lo, hi, ends) and the rest as group body."""
+    dim = len(n)
+    extent = " ".join(f"0 {k}" for k in n) + (" -0.5 0.5" if dim == 2 else "")
+    cells = " ".join(f"0 {k - 0.5}" for k in n) + (" -0.5 0.5" if dim == 2 else "")
+    # bounds of the end layers along the last direction, the others unbounded
+    free = "INF INF " * (dim - 1)
+    rest = "" if dim == 3 else " INF INF"
+    lo = f"{free}INF {(grip - 0.5) * 1e-3:g}{rest}"
+    hi = f"{free}{(n[-1] - grip - 0.5) * 1e-3:g} INF{rest}"
+    return f"""{HEAD_2D if dim == 2 else HEAD_3D}lattice {'sq' if dim == 2 else 'sc'} 1e-3
+region box block {extent}
 create_box 1 box
-region cells block 0 15.5 0 23.5 -0.5 0.5
+region cells block {cells}
 create_atoms 1 region cells
-mass * $(2650.0*1e-6)
+mass * $(2650.0*1e-{3 * dim})
 timestep 5e-8
 pair_style gpd/bond 1.5e-3
 pair_coeff * * {ROCK} granite
-region rlo block INF INF INF 3.5e-3 INF INF units box
-region rhi block INF INF 19.5e-3 INF INF INF units box
+region rlo block {lo} units box
+region rhi block {hi} units box
 group lo region rlo
 group hi region rhi
 group ends union lo hi
 group body subtract all ends
-variable vx atom 0.35*300.0*(x-7.5e-3)
+"""
+
+
+COMPRESSION_2D = granite_block((16, 24), 4) + """variable vx atom 0.35*300.0*(x-7.5e-3)
 variable vy atom -300.0*(y-11.5e-3)
 velocity all set v_vx v_vy NULL units box
 """
@@ -63,22 +78,7 @@ fix dmg body gpd/damage flaw 4.1e-3 8.2e-3 10.8e-3 14.9e-3 sigma_c 25e6
 fix fric all gpd/friction mu_k 0.4 mu_s 0.6
 """
 
-SOFTENING_2D = f"""{HEAD_2D}lattice sq 1e-3
-region box block 0 12 0 20 -0.5 0.5
-create_box 1 box
-region cells block 0 11.5 0 19.5 -0.5 0.5
-create_atoms 1 region cells
-mass * $(2650.0*1e-6)
-timestep 5e-8
-pair_style gpd/bond 1.5e-3
-pair_coeff * * {ROCK} granite
-region rlo block INF INF INF 3.5e-3 INF INF units box
-region rhi block INF INF 15.5e-3 INF INF INF units box
-group lo region rlo
-group hi region rhi
-group ends union lo hi
-group body subtract all ends
-velocity lo set 0.0 -2.0 NULL units box
+SOFTENING_2D = granite_block((12, 20), 4) + """velocity lo set 0.0 -2.0 NULL units box
 velocity hi set 0.0 2.0 NULL units box
 """
 SOFTENING_2D_FIXES = """fix nve all nve
@@ -113,22 +113,7 @@ fix grav block gravity 50000 vector 0.5 -0.8660254037844386 0
 fix fric all gpd/friction mu_k 0.3 mu_s 0.4 bodies 1 2 distance 1e-3 prescribed base
 """
 
-DAMAGE_3D = f"""{HEAD_3D}lattice sc 1e-3
-region box block 0 7 0 7 0 11
-create_box 1 box
-region cells block 0 6.5 0 6.5 0 10.5
-create_atoms 1 region cells
-mass * $(2650.0*1e-9)
-timestep 5e-8
-pair_style gpd/bond 1.5e-3
-pair_coeff * * {ROCK} granite
-region rlo block INF INF INF INF INF 2.5e-3 units box
-region rhi block INF INF INF INF 7.5e-3 INF units box
-group lo region rlo
-group hi region rhi
-group ends union lo hi
-group body subtract all ends
-variable vx atom 0.13*300.0*(x-3e-3)
+DAMAGE_3D = granite_block((7, 7, 11), 3) + """variable vx atom 0.13*300.0*(x-3e-3)
 variable vy atom 0.13*300.0*(y-3e-3)
 variable vz atom -300.0*(z-5e-3)
 velocity all set v_vx v_vy v_vz units box
