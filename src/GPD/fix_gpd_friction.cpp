@@ -34,6 +34,10 @@ using namespace FixConst;
 
 using gpd::kTouch;
 
+// the overlap recovery of crack faces, fragments and prescribed particles is not bounded
+// (theory eq. 25a bounds only body pairs)
+constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+
 FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), contact_distance(0.0), use_bodies(false), prescribed_bit(0), pair(nullptr), bonds(nullptr),
     list(nullptr), list_built(-1), nmax(0), vf(nullptr), normal(nullptr), mass_of(nullptr), ncontact(nullptr), fcontact(nullptr), fdot(nullptr), col_face(-1),
@@ -489,7 +493,7 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
     const gpd::FrictionLaw &lw = laws(type[i], type[j]);
     // against a particle of prescribed motion an overlap is always removed at the full rate:
     // the imposed motion does the work, and nothing may pass through a platen
-    const double bound = fixed_i || fixed_j ? std::numeric_limits<double>::infinity() : reach;
+    const double bound = fixed_i || fixed_j ? kUnbounded : reach;
     const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, overlap), bound);
     if (c.mode == gpd::ContactMode::Open) return;
     // summed per particle, added to f after all contacts (a prescribed particle's is only
@@ -542,14 +546,14 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
           // the response of the jump to the pair force (eq. 30c): each side's weight in Fbar
           const double wi = solid.fragment[i] ? 0.0 : solid.fragment[j] ? 1.0 : 0.5, wj = 1.0 - wi;
           const Vec si = Eigen::Map<const Vec>(fdot[i] + 9), sj = Eigen::Map<const Vec>(fdot[j] + 9);
-          contact(i, j, g.n, g.rate, -g.gap, std::numeric_limits<double>::infinity(), 1.0 - wi * si.dot(X), 1.0 + wj * sj.dot(X));
+          contact(i, j, g.n, g.rate, -g.gap, kUnbounded, 1.0 - wi * si.dot(X), 1.0 + wj * sj.dot(X));
         }
         continue;
       }
       const double rsq = xij.squaredNorm();
       if (gpd::crack_faces_touch(rsq, r0 * r0)) {
         const double r = std::sqrt(rsq);
-        contact(i, j, Vec(xij / r), w, r0 - r, std::numeric_limits<double>::infinity());
+        contact(i, j, Vec(xij / r), w, r0 - r, kUnbounded);
       }
     }
     // separate bodies from the neighbor list, in the order of the partners' IDs: the sum of a
@@ -594,7 +598,7 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
         const double d = gpd::fragment_contact_distance<D>(solid.measure[i], solid.measure[j]);
         if (!gpd::crack_faces_touch(rsq, d * d)) continue;
         const double r = std::sqrt(rsq);
-        contact(i, j, Vec(xij / r), relative_velocity(i, j), d - r, std::numeric_limits<double>::infinity());
+        contact(i, j, Vec(xij / r), relative_velocity(i, j), d - r, kUnbounded);
       }
     }
   }
