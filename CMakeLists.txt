@@ -53,6 +53,16 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+# threads in the bond loops of pair gpd/bond (LAMMPS's thread count: OMP_NUM_THREADS or
+# 'package omp N'); results are the same for any thread count
+option(GPD_OPENMP "Run the bond loops on OpenMP threads" ON)
+if(GPD_OPENMP)
+  find_package(OpenMP COMPONENTS CXX)
+  if(NOT OpenMP_CXX_FOUND)
+    message(STATUS "GPD: OpenMP not found; the bond loops run on one thread")
+  endif()
+endif()
+
 # --------------------------------------------------------------------------
 # core library (no LAMMPS)
 # --------------------------------------------------------------------------
@@ -182,6 +192,9 @@ if(GPD_BUILD_PLUGIN)
   endif()
   # gpdcore is linked in statically; liblammps/libmpi deliberately are NOT
   target_link_libraries(gpdplugin PRIVATE gpdcore Eigen3::Eigen)
+  if(GPD_OPENMP AND OpenMP_CXX_FOUND)
+    target_link_libraries(gpdplugin PRIVATE OpenMP::OpenMP_CXX)
+  endif()
   set_target_properties(gpdplugin PROPERTIES
     PREFIX ""
     SUFFIX ".so"

@@ -36,7 +36,7 @@ constexpr int SEEN_BIT = 1 << 30;
 }    // namespace
 
 FixGPDBonds::FixGPDBonds(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), bonds_created(false), configured(false), cutoff(0.0), list(nullptr), grown(0), stamp(0),
+    Fix(lmp, narg, arg), bonds_created(false), configured(false), cutoff(0.0), list(nullptr), grown(0), bond_grown(0), stamp(0),
     prd0{0.0, 0.0, 0.0}, nbroken{0.0, 0.0, 0.0}, uncommitted{0.0, 0.0, 0.0}, any_deferred(false), maxbond(0), npartner(nullptr),
     partner(nullptr), ref(nullptr), bits(nullptr), state(nullptr), x0(nullptr)
 {
@@ -294,6 +294,7 @@ void FixGPDBonds::create_bonds()
   MPI_Allreduce(&mycount, &total, 1, MPI_LMP_BIGINT, MPI_SUM, world);
 
   resize_slots(std::max(newmax, 1));
+  ensure_bond_rows(nlocal);
   const int changed = change_mask();
   for (int i = 0; i < nlocal; i++) {
     npartner[i] = (int) found[i].size();
@@ -486,6 +487,7 @@ void FixGPDBonds::commit_breaks()
 void FixGPDBonds::allocate_column(Column &c, int nrows)
 {
   const int w = c.per_bond ? c.width * maxbond : c.width;
+  if (c.per_bond) nrows = bond_grown;
   memory->destroy(c.data);
   if (w > 0 && nrows > 0) {
     memory->create(c.data, nrows, w, "gpd/bonds:column");
@@ -567,7 +569,8 @@ void FixGPDBonds::resize_slots(int newmax)
   memory->destroy(partner);
   memory->destroy(ref);
   memory->destroy(bits);
-  const int rows = std::max(grown, 1);
+  bond_grown = std::max(std::min(grown, atom->nlocal + 1), 1);
+  const int rows = bond_grown;
   memory->create(partner, rows, maxbond, "gpd/bonds:partner");
   memory->create(ref, rows, 3 * maxbond, "gpd/bonds:ref");
   memory->create(bits, rows, maxbond, "gpd/bonds:bits");
@@ -653,17 +656,14 @@ void FixGPDBonds::grow_arrays(int nmax)
   memory->grow(npartner, nmax, "gpd/bonds:npartner");
   memory->grow(state, nmax, "gpd/bonds:state");
   memory->grow(x0, nmax, 3, "gpd/bonds:x0");
-  if (maxbond > 0) {
-    memory->grow(partner, nmax, maxbond, "gpd/bonds:partner");
-    memory->grow(ref, nmax, 3 * maxbond, "gpd/bonds:ref");
-    memory->grow(bits, nmax, maxbond, "gpd/bonds:bits");
-  }
+  // the per-bond arrays grow with the local atoms only (ensure_bond_rows)
   for (Column &c : columns) {
-    const int w = c.per_bond ? c.width * maxbond : c.width;
+    if (c.per_bond) continue;
+    const int w = c.width;
     if (w == 0) continue;
     memory->grow(c.data, nmax, w, "gpd/bonds:column");
     for (int i = oldmax; i < nmax; i++)
-      for (int q = 0; q < w; q++) c.data[i][q] = c.per_bond ? 0.0 : c.init;
+      for (int q = 0; q < w; q++) c.data[i][q] = c.init;
   }
   const int changed = change_mask();
   for (int i = oldmax; i < nmax; i++) {    // atoms that appear later carry no bonds
@@ -685,8 +685,30 @@ void FixGPDBonds::set_arrays(int i)
       for (int q = 0; q < c.width; q++) c.data[i][q] = c.init;
 }
 
+// Rows of the per-bond arrays for atom indices below n (at most atom->nmax). Only local
+// atoms have bonds, and LAMMPS gives ghosts the indices above the local ones, so with many
+// ghosts (periodic boxes, many ranks) this keeps the bonds' memory to the local atoms.
+void FixGPDBonds::ensure_bond_rows(int n)
+{
+  if (n <= bond_grown || maxbond <= 0) return;
+  const int rows = std::min(std::max(n, bond_grown + bond_grown / 4 + 16), std::max(grown, n));
+  memory->grow(partner, rows, maxbond, "gpd/bonds:partner");
+  memory->grow(ref, rows, 3 * maxbond, "gpd/bonds:ref");
+  memory->grow(bits, rows, maxbond, "gpd/bonds:bits");
+  for (Column &c : columns) {
+    if (!c.per_bond) continue;
+    const int w = c.width * maxbond;
+    if (w == 0) continue;
+    memory->grow(c.data, rows, w, "gpd/bonds:column");
+    for (int i = bond_grown; i < rows; i++)
+      for (int q = 0; q < w; q++) c.data[i][q] = 0.0;
+  }
+  bond_grown = rows;
+}
+
 void FixGPDBonds::copy_arrays(int i, int j, int)
 {
+  ensure_bond_rows(j + 1);
   npartner[j] = npartner[i];
   state[j] = state[i];
   std::memcpy(x0[j], x0[i], 3 * sizeof(double));
@@ -733,6 +755,7 @@ int FixGPDBonds::pack_atom(int i, double *buf) const
 
 int FixGPDBonds::unpack_atom(int i, const double *buf)
 {
+  ensure_bond_rows(i + 1);
   int m = 0;
   npartner[i] = (int) buf[m++];
   state[i] = (int) buf[m++];
@@ -822,7 +845,7 @@ double FixGPDBonds::memory_usage()
   for (const Column &c : columns) (c.per_bond ? bond_cols : atom_cols) += c.width;
   const double rows = grown;
   double bytes = rows * (2.0 * sizeof(int) + (3.0 + atom_cols) * sizeof(double));
-  bytes += rows * maxbond * (sizeof(tagint) + sizeof(int) + (3.0 + bond_cols) * sizeof(double));
+  bytes += (double) bond_grown * maxbond * (sizeof(tagint) + sizeof(int) + (3.0 + bond_cols) * sizeof(double));
   bytes += (double) index.capacity() * sizeof(int);
   return bytes;
 }

@@ -144,7 +144,8 @@ class FixGPDBonds : public Fix {
   double cutoff;
   gpd::TypePairTable<int> bonded;
   class NeighList *list;
-  int grown;    // rows allocated so far
+  int grown;         // per-atom rows allocated so far (local + ghost: atom->nmax)
+  int bond_grown;    // rows of the per-bond arrays: local atoms only (ghosts carry no bonds)
   int stamp;
   double prd0[3];    // box lengths when the bonds were created (periodic images)
   double nbroken[3], uncommitted[3];    // global counts by gpd::BreakReason, this rank's uncommitted ones
@@ -171,6 +172,7 @@ class FixGPDBonds : public Fix {
   void report_missing_partner(bool missing, tagint atom_id, tagint partner_id, bool at_setup);
   void build_index();
   void resize_slots(int newmax);
+  void ensure_bond_rows(int n);
   void allocate_column(Column &c, int nrows);
   int change_mask() const;
   int per_atom_values(int nbond) const;

@@ -452,8 +452,10 @@ template <int D> void FixGPDFriction::face_rates()
       continue;
     }
     const gpd::Mat<D> L = gpd::load_correction<D>(solid.correction + 9 * (size_t) i);
-    gpd::store_block<D>(gpd::particle_deformation_gradient<D>(t, solid.bond_g, vf[0], i, L), fdot[i]);
-    const gpd::Vec<D> s = gpd::surface_vector<D>(t, solid.bond_g, i, L);
+    double G[D * D];
+    gpd::deformation_sum<D>(solid.rows, vf[0], i, G);
+    gpd::store_block<D>(gpd::deformation_gradient<D>(gpd::load_block<D>(G), L), fdot[i]);
+    const gpd::Vec<D> s = L * Eigen::Map<const gpd::Vec<D>>(gpd::row_gradient_sum<D>(solid.rows, i));
     for (int d = 0; d < 3; d++) fdot[i][9 + d] = d < D ? s[d] : 0.0;
   }
 }

@@ -8,6 +8,7 @@
 
 #include "fix_gpd_bonds.h"
 
+#include "bond_loops.h"
 #include "corrected_sph.h"
 #include "damage_index.h"
 
@@ -107,7 +108,7 @@ void PairGPDBond::allocate()
 
 /* ----------------------------------------------------------------------
    pair_style gpd/bond h [kernel cubic|wendland] [plane strain|stress] [thickness t]
-                        [hourglass c] [viscosity alpha] [safety C] [law svk|neohookean]
+                        [hourglass c] [viscosity alpha] [safety C] [law svk|neohookean] [simd yes|no]
 ------------------------------------------------------------------------- */
 
 void PairGPDBond::settings(int narg, char **arg)
@@ -168,13 +169,15 @@ void PairGPDBond::settings(int narg, char **arg)
       params.dt_safety = utils::numeric(FLERR, val, false, lmp);
       if (!(params.dt_safety > 0.0 && params.dt_safety <= 1.0))
         error->all(FLERR, "pair_style gpd/bond: safety factor must lie in (0, 1] (got {})", val);
+    } else if (key == "simd") {
+      wide_vectors = utils::logical(FLERR, val, false, lmp) == 1;
     } else if (key == "law") {
       if (!gpd::parse_elastic_law(val, params.law))
         error->all(FLERR, "pair_style gpd/bond: unknown elastic law '{}'; use svk or neohookean", val);
     } else {
       error->all(FLERR,
                  "pair_style gpd/bond: unknown keyword '{}'; known: kernel, plane, thickness, "
-                 "hourglass, viscosity, safety, law",
+                 "hourglass, viscosity, safety, law, simd",
                  key);
     }
     iarg += 2;
@@ -350,6 +353,8 @@ void PairGPDBond::init_style()
     error->all(FLERR, "pair_style gpd/bond viscosity needs ghost velocities: add 'comm_modify vel yes'");
 
   solid = std::make_unique<gpd::SolidModel>(params, domain->dimension, materials, material_index, bond_flags);
+  loops2 = gpd::bond_loops<2>(wide_vectors);
+  loops3 = gpd::bond_loops<3>(wide_vectors);
 
   // the bond store: bonds join the type pairs of the model closer than 2h; the pair keeps
   // L_i and g_i there (they migrate with the atoms) and is told when an atom's bonds change.
@@ -409,9 +414,10 @@ void PairGPDBond::setup()
   if (comm->me == 0)
     utils::logmesg(lmp,
                    "pair gpd/bond: h = {:.6g}, kernel {}, law {}, c_p = {:.6g}, |v|max = {:.6g}, stable "
-                   "time step {:.6g} (safety {}), timestep {:.6g}\n",
+                   "time step {:.6g} (safety {}), timestep {:.6g}; bond loops: {} thread(s), {}\n",
                    params.h, gpd::kernel_name(params.kernel), gpd::elastic_law_name(params.law),
-                   solid->max_wave_speed(), vmax, dt_stable, params.dt_safety, update->dt);
+                   solid->max_wave_speed(), vmax, dt_stable, params.dt_safety, update->dt, threads(),
+                   domain->dimension == 2 ? loops2.name : loops3.name);
   const double limit = solid->stability_limit();
   const double factor = gpd::SolidModel::kTimestepErrorFactor;
   if (update->dt > factor * limit)
@@ -505,44 +511,111 @@ void PairGPDBond::grow_work_arrays()
   cache_stamp = -1;
 }
 
-// Kernel measures of local and ghost atoms, g_ij and k_ij of every bond: valid until the
-// next reneighbouring (the partners' local indices come from the bond store).
+// Threads of the bond loops: LAMMPS's thread count (OMP_NUM_THREADS, or 'package omp N').
+// Each particle gathers its own bonds and writes only its own results, and global sums are
+// taken in particle order afterwards, so every thread count gives the same bits.
+int PairGPDBond::threads() const
+{
+#if defined(_OPENMP)
+  return std::max(1, comm->nthreads);
+#else
+  return 1;
+#endif
+}
+
+void PairGPDBond::resize_rows(int nlocal, int D)
+{
+  const size_t n = (size_t) nlocal * bonds->slots();
+  row_count.resize(nlocal);
+  row_partner.resize(n);
+  row_g.resize(n * D + 1);    // + 1: a four-lane load of the last 3-vector reads one more
+  row_X.resize(n * D + 1);
+  row_k.resize(n);
+  row_constants.resize((size_t) nlocal * (D == 2 ? gpd::kRowConstants<2> : gpd::kRowConstants<3>));
+}
+
+template <> const gpd::BondLoops<2> &PairGPDBond::bond_loops<2>() const
+{
+  return loops2;
+}
+template <> const gpd::BondLoops<3> &PairGPDBond::bond_loops<3>() const
+{
+  return loops3;
+}
+
+gpd::ActiveBonds PairGPDBond::rows() const
+{
+  gpd::ActiveBonds a;
+  a.slots = bonds ? bonds->slots() : 0;
+  a.count = row_count.data();
+  a.partner = row_partner.data();
+  a.g = row_g.data();
+  a.X = row_X.data();
+  a.k = row_k.data();
+  a.constants = row_constants.data();
+  return a;
+}
+
+// Particle i's row of active bonds with g_ij and k_ij (eqs. 3, 14) and its row constants.
+template <int D> void PairGPDBond::build_row(const gpd::BondTable &t, int i)
+{
+  gpd::ActiveBondRows r;
+  r.slots = t.slots;
+  r.count = row_count.data();
+  r.partner = row_partner.data();
+  r.g = row_g.data();
+  r.X = row_X.data();
+  r.k = row_k.data();
+  r.constants = row_constants.data();
+  const int *type = atom->type;
+  gpd::build_row<D>(t, i, r, [&](int k, int j, double *g, double &kw) {
+    const double r0 = t.ref_length(i, k);
+    gpd::kernel_gradient_weighted<D>(solid->kernel(), measure[j], t.X(i, k), r0, g);
+    kw = solid->hourglass_stiffness(type[i], type[j], measure[i], measure[j], r0);
+  });
+}
+
+// Kernel measures of local and ghost atoms and the rows of active bonds of every local
+// atom: valid until the next reneighbouring (the partners' local indices come from the bond
+// store); a particle whose bonds change gets its row again in update_corrections().
 template <int D> void PairGPDBond::rebuild_cache()
 {
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
-  const int slots = bonds->slots();
   const int *type = atom->type;
+  const int nthreads = threads();
+  (void) nthreads;
   for (int i = 0; i < nall; i++) measure[i] = solid->measure(mass_of(i), type[i]);
-
-  bond_g.assign((size_t) nlocal * slots * D, 0.0);
-  bond_k.assign((size_t) nlocal * slots, 0.0);
+  resize_rows(nlocal, D);
   const gpd::BondTable t = bonds->table();
-  for (int i = 0; i < nlocal; i++) {
-    for (int k = 0; k < t.bonds(i); k++) {
-      const int j = t.partner_of(i, k);
-      if (j < 0) continue;
-      const size_t s = t.slot(i, k);
-      const double r0 = t.ref_length(i, k);
-      gpd::kernel_gradient_weighted<D>(solid->kernel(), measure[j], t.X(i, k), r0, &bond_g[s * D]);
-      bond_k[s] = solid->hourglass_stiffness(type[i], type[j], measure[i], measure[j], r0);
-    }
-  }
+#if defined(_OPENMP)
+#pragma omp parallel for num_threads(nthreads) schedule(static)
+#endif
+  for (int i = 0; i < nlocal; i++) build_row<D>(t, i);
   cache_nlocal = nlocal;
   cache_stamp = bonds->topology_stamp();
 }
 
-// L_i = M_i^-1 and g_i = 1 - D_i^f for particles whose bonds changed (eqs. 4, 10c); the rest
-// keep theirs.
+// L_i = M_i^-1 and g_i = 1 - D_i^f for particles whose bonds changed (eqs. 4, 10c), with
+// their rows of active bonds; the rest keep theirs.
 template <int D> void PairGPDBond::update_corrections()
 {
   const int nlocal = atom->nlocal;
   const gpd::BondTable t = bonds->table();
   double *lcorr = bonds->atom_column(col_correction);
   double *stiffness = bonds->atom_column(col_stiffness);
+  const gpd::ActiveBonds a = rows();
+  const int nthreads = threads();
+  (void) nthreads;
+#if defined(_OPENMP)
+#pragma omp parallel for num_threads(nthreads) schedule(dynamic, 64)
+#endif
   for (int i = 0; i < nlocal; i++) {
     if (!bonds->flag(i, stale_mask)) continue;
-    const gpd::Mat<D> M = gpd::shape_matrix<D>(t, bond_g.data(), i);
+    build_row<D>(t, i);
+    double m[D * D];
+    gpd::row_shape_matrix<D>(a, i, m);
+    const gpd::Mat<D> M = gpd::load_block<D>(m);
     gpd::Mat<D> L;
     const bool ok = solid->has_material(atom->type[i]) && gpd::correction_from_shape<D>(M, L);
     if (!ok) L.setZero();
@@ -579,7 +652,7 @@ template <int D> void PairGPDBond::compute_dim()
   if (cache_stamp != bonds->topology_stamp() || cache_nlocal != atom->nlocal) rebuild_cache<D>();
   update_corrections<D>();
 
-  const gpd::BondTable t = bonds->table();
+  const gpd::ActiveBonds a = rows();
   const double *x = atom->x[0];
   double **v = atom->v;
   double **f = atom->f;
@@ -587,12 +660,10 @@ template <int D> void PairGPDBond::compute_dim()
   const int nlocal = atom->nlocal;
   const double *lcorr = bonds->atom_column(col_correction);
   const double *stiffness = bonds->atom_column(col_stiffness);
-  const double *g = bond_g.data();
-  auto tally = [&](int i) {
-    return [this, i](int, const Vec &xij, const Vec &fij) {
-      if (vflag_either) tally_bond_virial<D>(i, xij, fij);
-    };
-  };
+  const int nthreads = threads();
+  (void) nthreads;
+  const bool hourglass = params.c_hourglass > 0.0;    // no hourglass pass without it
+  if (eflag_either) particle_energy.assign(nlocal, 0.0);
 
   // pass 1: deformation gradient, eq. (6); fragments and non-GPD particles carry F = I.
   // Loud failure (doc/pair_gpd_bond.rst, "Stability checks"): a GPD particle that moved more
@@ -605,28 +676,50 @@ template <int D> void PairGPDBond::compute_dim()
                                       gpd::SolidModel::kMaxSpeedFraction * solid->max_wave_speed());
   const double speed_limit_sq = speed_limit * speed_limit;
   for (int i = 0; i < nlocal; i++) {
-    const bool gpd_particle = solid->has_material(type[i]);
-    if (gpd_particle) {
-      const double v2 = v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2];
-      if (!(v2 <= speed_limit_sq)) moved_too_far(i, std::sqrt(v2));
-    }
-    fragment[i] = !gpd_particle || bonds->flag(i, fragment_mask);
+    if (!solid->has_material(type[i])) continue;
+    const double v2 = v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2];
+    if (!(v2 <= speed_limit_sq)) moved_too_far(i, std::sqrt(v2));
+  }
+  int first_bad = nlocal;
+#if defined(_OPENMP)
+#pragma omp parallel for num_threads(nthreads) schedule(static) reduction(min : first_bad)
+#endif
+  for (int i = 0; i < nlocal; i++) {
+    fragment[i] = !solid->has_material(type[i]) || bonds->flag(i, fragment_mask);
     if (fragment[i]) {
       gpd::store_block<D>(Mat::Identity(), defgrad[i]);
       continue;
     }
-    const Mat F = gpd::particle_deformation_gradient<D>(t, g, x, i, gpd::load_correction<D>(lcorr + 9 * (size_t) i));
+    double G[D * D];
+    bond_loops<D>().deformation_sum(a, x, i, G);
+    const Mat F = gpd::deformation_gradient<D>(gpd::load_block<D>(G), gpd::load_correction<D>(lcorr + 9 * (size_t) i));
     const double J = F.determinant();
-    if (!F.allFinite() || !(J < HUGE_VAL)) inverted_particle(i, J, false);
-    if (!(J > 0.0) && stiffness[i] == 1.0) inverted_particle(i, J, true);
+    if (!F.allFinite() || !(J < HUGE_VAL) || (!(J > 0.0) && stiffness[i] == 1.0)) first_bad = std::min(first_bad, i);
     gpd::store_block<D>(F, defgrad[i]);
+  }
+  if (first_bad < nlocal) {
+    const Mat F = gpd::load_block<D>(defgrad[first_bad]);
+    const double J = F.determinant();
+    inverted_particle(first_bad, J, F.allFinite() && J < HUGE_VAL);
   }
   comm_fields.clear();
   comm_fields.add(defgrad[0], 9, D * D);
   comm_fields.add(fragment, 1, 1);
   comm->forward_comm(this, comm_fields.width());
+  const int nall = nlocal + atom->nghost;
+  constexpr int B = gpd::kColumnBlock<D>;
+  const gpd::BondLoops<D> &loops = bond_loops<D>();
+  if (hourglass) {
+    fcolumns.resize((size_t) B * nall);
+    for (int i = 0; i < nall; i++) gpd::to_columns<D>(defgrad[i], &fcolumns[(size_t) B * i]);
+  }
 
-  // pass 2: stress P (eq. 9) and hourglass stress (eq. 13) -> A = (P + P_hg) L
+  // pass 2: stress P (eq. 9) and hourglass stress (eq. 13) -> A = (P + P_hg) L; the direct
+  // hourglass bond force k e (eq. 12) is applied here, where e is known
+  const bool energy = eflag_either;
+#if defined(_OPENMP)
+#pragma omp parallel for num_threads(nthreads) schedule(static)
+#endif
   for (int i = 0; i < nlocal; i++) {
     if (fragment[i]) {
       gpd::store_block<D>(Mat::Zero(), astress[i]);
@@ -636,36 +729,108 @@ template <int D> void PairGPDBond::compute_dim()
     Mat P;
     double w = 0.0;
     solid->piola<D>(Fi, type[i], stiffness[i], P, w);
-    // the direct hourglass bond force k e (eq. 12) is applied here, where e is known
-    const gpd::HourglassSums<D> hg =
-        gpd::hourglass_sums<D>(t, bond_k.data(), x, defgrad[0], 9, fragment, i, Fi, tally(i));
-    for (int d = 0; d < D; d++) f[i][d] += hg.force[d];
     const double Vi = solid->thickness_factor() * measure[i];
-    P -= hg.Q / (2.0 * Vi);
-    gpd::store_block<D>(P * gpd::load_correction<D>(lcorr + 9 * (size_t) i), astress[i]);
-    if (eflag_either) {
-      const double e = Vi * w + hg.energy;
-      if (eflag_global) eng_vdwl += e;
-      if (eflag_atom) eatom[i] += e;
+    double e_hg = 0.0;
+    if (hourglass) {
+      double Q[D * D], fh[D];
+      e_hg = energy ? loops.hourglass_energy(a, x, fcolumns.data(), fragment, i, Q, fh)
+                    : loops.hourglass(a, x, fcolumns.data(), fragment, i, Q, fh);
+      for (int d = 0; d < D; d++) f[i][d] += fh[d];
+      P -= gpd::load_block<D>(Q) / (2.0 * Vi);
     }
+    gpd::store_block<D>(P * gpd::load_correction<D>(lcorr + 9 * (size_t) i), astress[i]);
+    if (energy) particle_energy[i] = Vi * w + e_hg;
   }
   comm_fields.clear();
   comm_fields.add(astress[0], 9, D * D);
   comm->forward_comm(this, comm_fields.width());
+  acolumns.resize((size_t) B * nall);
+  for (int i = 0; i < nall; i++) gpd::to_columns<D>(astress[i], &acolumns[(size_t) B * i]);
 
   // pass 3: pairwise antisymmetric bond forces, eq. (11), viscosity (eq. 16)
   const bool viscous = solid->viscous();
+#if defined(_OPENMP)
+#pragma omp parallel for num_threads(nthreads) schedule(static)
+#endif
   for (int i = 0; i < nlocal; i++) {
     if (!solid->has_material(type[i])) continue;
     const double Vi = solid->thickness_factor() * measure[i];
-    auto viscosity = [&](int j, const Vec &gij, const Vec &xij, Vec &fij) {
-      if (!viscous) return;
-      const Vec vij = Eigen::Map<const Vec>(v[j]) - Eigen::Map<const Vec>(v[i]);
-      fij += solid->viscous_force<D>(type[i], type[j], Vi, gij.norm(), xij, vij);
-    };
-    const Vec fi = gpd::particle_bond_forces<D>(t, g, x, astress[0], 9, i, Vi, viscosity, tally(i));
+    double fi[D];
+    loops.stress_force(a, acolumns.data(), i, Vi, fi);
+    if (viscous) {
+      const size_t r = a.row(i);
+      for (int m = 0; m < a.count[i]; m++) {
+        const int j = a.partner[r + m];
+        const Vec gij = Eigen::Map<const Vec>(a.g + D * (r + m));
+        const Vec vij = Eigen::Map<const Vec>(v[j]) - Eigen::Map<const Vec>(v[i]);
+        const Vec fv = solid->viscous_force<D>(type[i], type[j], Vi, gij.norm(), gpd::bond_vector<D>(x, i, j), vij);
+        for (int d = 0; d < D; d++) fi[d] += fv[d];
+      }
+    }
     for (int d = 0; d < D; d++) f[i][d] += fi[d];
   }
+
+  // energy and virial: per particle, then summed in particle order (the same on any
+  // number of threads)
+  if (energy) {
+    for (int i = 0; i < nlocal; i++) {
+      if (eflag_global) eng_vdwl += particle_energy[i];
+      if (eflag_atom) eatom[i] += particle_energy[i];
+    }
+  }
+  if (vflag_either) tally_virial<D>();
+}
+
+// pair virial sum over bonds of -(x_ij (x) f_ij) / 2 from each end (theory §2.8), f_ij the
+// whole force of the bond on i: stress, hourglass (eq. 12) and viscous (eq. 16) parts
+template <int D> void PairGPDBond::tally_virial()
+{
+  using Vec = gpd::Vec<D>;
+  const gpd::ActiveBonds a = rows();
+  const double *x = atom->x[0];
+  double **v = atom->v;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const bool viscous = solid->viscous();
+  particle_virial.assign((size_t) 6 * nlocal, 0.0);
+  const int nall = nlocal + atom->nghost;
+  constexpr int B = gpd::kColumnBlock<D>;
+  fcolumns.resize((size_t) B * nall);    // F as columns also without hourglass (its term is 0 then)
+  for (int i = 0; i < nall; i++) gpd::to_columns<D>(defgrad[i], &fcolumns[(size_t) B * i]);
+  const int nthreads = threads();
+  (void) nthreads;
+#if defined(_OPENMP)
+#pragma omp parallel for num_threads(nthreads) schedule(static)
+#endif
+  for (int i = 0; i < nlocal; i++) {
+    if (!solid->has_material(type[i])) continue;
+    const double Vi = solid->thickness_factor() * measure[i];
+    double *vv = &particle_virial[(size_t) 6 * i];
+    for (int m = 0; m < a.count[i]; m++) {
+      double xij[D], fij[D];
+      gpd::bond_force<D>(a, x, fcolumns.data(), acolumns.data(), fragment, i, m, Vi, xij, fij);
+      if (viscous) {
+        const int j = a.partner[a.row(i) + m];
+        const Vec gij = Eigen::Map<const Vec>(a.g + D * (a.row(i) + m));
+        const Vec vij = Eigen::Map<const Vec>(v[j]) - Eigen::Map<const Vec>(v[i]);
+        const Vec fv = solid->viscous_force<D>(type[i], type[j], Vi, gij.norm(), Eigen::Map<const Vec>(xij), vij);
+        for (int d = 0; d < D; d++) fij[d] += fv[d];
+      }
+      vv[0] -= 0.5 * xij[0] * fij[0];
+      vv[1] -= 0.5 * xij[1] * fij[1];
+      vv[3] -= 0.5 * xij[0] * fij[1];
+      if constexpr (D == 3) {
+        vv[2] -= 0.5 * xij[2] * fij[2];
+        vv[4] -= 0.5 * xij[0] * fij[2];
+        vv[5] -= 0.5 * xij[1] * fij[2];
+      }
+    }
+  }
+  for (int i = 0; i < nlocal; i++)
+    for (int c = 0; c < 6; c++) {
+      if (vflag_global) virial[c] += particle_virial[(size_t) 6 * i + c];
+      if (vflag_atom) vatom[i][c] += particle_virial[(size_t) 6 * i + c];
+    }
 }
 
 /* ----------------------------------------------------------------------
@@ -702,24 +867,6 @@ void PairGPDBond::inverted_particle(int i, double J, bool inverted)
              dt_stable);
 }
 
-// pair virial (x_i - x_j) (x) f_i of a bond, shared half by each end (theory §2.8)
-template <int D> void PairGPDBond::tally_bond_virial(int i, const gpd::Vec<D> &xij, const gpd::Vec<D> &fij)
-{
-  double vv[6] = {0, 0, 0, 0, 0, 0};
-  vv[0] = -0.5 * xij[0] * fij[0];
-  vv[1] = -0.5 * xij[1] * fij[1];
-  vv[3] = -0.5 * xij[0] * fij[1];
-  if constexpr (D == 3) {
-    vv[2] = -0.5 * xij[2] * fij[2];
-    vv[4] = -0.5 * xij[0] * fij[2];
-    vv[5] = -0.5 * xij[1] * fij[2];
-  }
-  if (vflag_global)
-    for (int c = 0; c < 6; c++) virial[c] += vv[c];
-  if (vflag_atom)
-    for (int c = 0; c < 6; c++) vatom[i][c] += vv[c];
-}
-
 /* ---------------------------------------------------------------------- */
 
 int PairGPDBond::pack_forward_comm(int n, int *list, double *buf, int, int *)
@@ -743,7 +890,7 @@ GPDSolidState PairGPDBond::state() const
   s.fragment = fragment;
   s.stiffness = bonds ? bonds->atom_column(col_stiffness) : nullptr;
   s.measure = measure;
-  s.bond_g = bond_g.data();
+  s.rows = rows();
   s.correction = bonds ? bonds->atom_column(col_correction) : nullptr;
   s.valid = state_ready;
   return s;
@@ -879,6 +1026,9 @@ void PairGPDBond::read_restart(FILE *fp)
 double PairGPDBond::memory_usage()
 {
   double bytes = (double) nmax * ((9 + 9 + 1) * sizeof(double) + sizeof(int));
-  bytes += (double) (bond_g.capacity() + bond_k.capacity()) * sizeof(double);
+  bytes += (double) (row_count.capacity() + row_partner.capacity()) * sizeof(int);
+  bytes += (double) (row_g.capacity() + row_X.capacity() + row_k.capacity() + row_constants.capacity()) * sizeof(double);
+  bytes += (double) (particle_energy.capacity() + particle_virial.capacity()) * sizeof(double);
+  bytes += (double) (fcolumns.capacity() + acolumns.capacity()) * sizeof(double);
   return bytes;
 }

@@ -15,6 +15,7 @@ PairStyle(gpd/bond,PairGPDBond);
 
 #include "gpd_comm.h"
 
+#include "bond_loops.h"
 #include "material.h"
 #include "solid_model.h"
 #include "type_pair_table.h"
@@ -34,7 +35,7 @@ struct GPDSolidState {
   const int *fragment = nullptr;       // 1: free fragment or no material (F = I, no stress)
   const double *stiffness = nullptr;   // g_i = 1 - D_i^f (eq. 10c)
   const double *measure = nullptr;     // kernel measure of eqs. 4-6 (area in 2D, volume in 3D)
-  const double *bond_g = nullptr;      // g_ij, D per bond slot of the local atoms (eq. 3)
+  gpd::ActiveBonds rows;               // active bonds of the local atoms with g_ij (eq. 3)
   const double *correction = nullptr;  // L_i, rows of 9 (local atoms)
   bool valid = false;
 
@@ -99,17 +100,31 @@ class PairGPDBond : public Pair {
   double *measure;     // kernel measure of each particle
   GPDCommFields comm_fields;
 
-  // per-bond cache of the local atoms, rebuilt when partners' local indices may have changed
+  // rows of active bonds of the local atoms (core/bond_loops.h), rebuilt when partners'
+  // local indices may have changed, and per particle when its bonds change
   int cache_stamp, cache_nlocal;
-  std::vector<double> bond_g;    // g_ij = V_j gradW(X_ij), D per slot
-  std::vector<double> bond_k;    // hourglass stiffness k_ij
+  std::vector<int> row_count, row_partner;
+  std::vector<double> row_g;            // g_ij = V_j gradW(X_ij), D per entry
+  std::vector<double> row_X;            // X_ij, D per entry
+  std::vector<double> row_k;            // hourglass stiffness k_ij
+  std::vector<double> row_constants;    // s_i, b_i, S_i
+  std::vector<double> particle_energy, particle_virial;    // per local particle, summed in order
+  std::vector<double> fcolumns, acolumns;    // F_i and A_i of local and ghost atoms as columns
 
   void allocate();
   void grow_work_arrays();
   template <int D> void rebuild_cache();
   template <int D> void update_corrections();
   template <int D> void compute_dim();
-  template <int D> void tally_bond_virial(int i, const gpd::Vec<D> &xij, const gpd::Vec<D> &fij);
+  template <int D> void tally_virial();
+  template <int D> void build_row(const gpd::BondTable &t, int i);
+  void resize_rows(int nlocal, int D);
+  gpd::ActiveBonds rows() const;
+  int threads() const;
+  template <int D> const gpd::BondLoops<D> &bond_loops() const;
+  gpd::BondLoops<2> loops2;    // the bond loops for this CPU (core/bond_loops.cpp)
+  gpd::BondLoops<3> loops3;
+  bool wide_vectors = true;    // pair_style keyword simd
   double mass_of(int i) const;
   void check_masses();
   std::string read_material_file(const std::string &file, std::string &where, std::string &text);

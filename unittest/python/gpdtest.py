@@ -207,9 +207,10 @@ def mpirun_command(nprocs):
     return [GPD_MPIRUN] + mpirun_flags() + ["-np", str(nprocs)]
 
 
-def run_lmp(input_file, cwd, nprocs=1, timeout=300, variables=None):
+def run_lmp(input_file, cwd, nprocs=1, timeout=300, variables=None, env=None):
     """Run ``lmp -in input_file`` (or ``mpirun -np N lmp ...``) in cwd, with ``-var name value``
-    for each item of ``variables``; return the result.  The launchers are GPD_LMP and
+    for each item of ``variables`` and the extra environment variables ``env``; return the
+    result.  The launchers are GPD_LMP and
     GPD_MPIRUN (see the top of this file); `timeout` (s) is scaled by GPD_TIMEOUT_FACTOR
     (scaled_timeout)."""
     cmd = [GPD_LMP, "-in", str(input_file), "-log", "log.lammps", "-nocite"]
@@ -217,7 +218,9 @@ def run_lmp(input_file, cwd, nprocs=1, timeout=300, variables=None):
         cmd += ["-var", name, str(value)]
     if nprocs > 1:
         cmd = mpirun_command(nprocs) + cmd
-    return subprocess.run(cmd, cwd=str(cwd), env=subprocess_env(), capture_output=True,
+    child_env = subprocess_env()
+    child_env.update(env or {})
+    return subprocess.run(cmd, cwd=str(cwd), env=child_env, capture_output=True,
                           text=True, timeout=scaled_timeout(timeout))
 
 

@@ -1,0 +1,350 @@
+// The bond loops of one force evaluation of pair gpd/bond, written for speed (doc/theory.rst
+// §2.11; doc/architecture.rst "The bond kernel"): the sums of the reference passes of
+// corrected_sph.h (eqs. 6, 11-13) over compact rows of the active bonds, with F_i and A_i
+// of the particle itself held in registers:
+//   pass 1   F_i = sum_j x_ij (x) g_ij L_i^T                                   (eq. 6)
+//   pass 2   e_ij = x_ij - (F_i + F_j) X_ij / 2,  Q_i = sum_j k e (x) X,
+//            f_hg,i = sum_j k e                                                (eqs. 12-13)
+//   pass 3   f_i = V_i sum_j (A_i + A_j) g_ij                                  (eq. 11)
+// Each bond's hourglass force is computed from (F_i + F_j) and x_ij, X_ij, which change sign
+// exactly from the other end: the two ends get exactly opposite forces, as in the reference.
+// Each particle gathers its own bonds and writes only its own results, so the loops can run
+// on any number of threads (or a GPU execution space) with the same result, bit for bit.
+//
+// Data: compact rows of the active bonds (intact, partner known) of each local particle,
+// in the order of the bond slots, flat arrays (no pointers to chase, no virtual calls).
+// The loops are written once over a small vector type P ("pack"): D doubles as plain
+// scalars, or a hardware vector (2 lanes of SSE2 in 2D, 4 of AVX2 in 3D, the fourth lane
+// zero). The matrices gathered from the partners (F_j, A_j) are kept as columns padded to
+// kColumnLanes doubles. Only additions and multiplications, lane by lane, in one fixed order
+// (no fused multiply-add): every pack gives the same bits, so the choice of instruction set
+// (bond_loops.cpp, chosen at run time) never changes a result.
+#ifndef GPD_CORE_BOND_LOOPS_H
+#define GPD_CORE_BOND_LOOPS_H
+
+#include "bond_table.h"
+
+#include <cstddef>
+#include <type_traits>
+
+namespace gpd {
+
+// Doubles per column of a gathered matrix (F_j, A_j): 2 in 2D, 3 padded to 4 in 3D.
+template <int D> constexpr int kColumnLanes = D == 3 ? 4 : 2;
+template <int D> constexpr int kColumnBlock = D * kColumnLanes<D>;
+
+// Row constants of a particle: s_i = sum_j g_ij (D values; the surface vector is L_i s_i).
+template <int D> constexpr int kRowConstants = D;
+
+struct ActiveBonds {
+  int slots = 0;                   // row length (the bond store's slots per particle)
+  const int *count = nullptr;      // active bonds of particle i
+  const int *partner = nullptr;    // per row entry: local or ghost index of the partner
+  const double *g = nullptr;       // per row entry: g_ij = V_j grad W(X_ij), D values
+  const double *X = nullptr;       // per row entry: X_ij, D values
+  const double *k = nullptr;       // per row entry: hourglass stiffness k_ij
+  const double *constants = nullptr;    // per particle: kRowConstants<D> values
+  std::size_t row(int i) const { return (std::size_t) i * slots; }
+};
+
+// Writable view of the same arrays, for building rows. g and X need one double beyond the
+// last entry (a 4-lane load of the last 3-vector reads it; it is never used).
+struct ActiveBondRows {
+  int slots = 0;
+  int *count = nullptr;
+  int *partner = nullptr;
+  double *g = nullptr;
+  double *X = nullptr;
+  double *k = nullptr;
+  double *constants = nullptr;
+};
+
+// Fill particle i's row from the bond table (its active bonds in slot order) and compute its
+// row constants; weights(k, j, g, kw) gives g_ij (D values) and k_ij of bond slot k.
+template <int D, class Weights>
+inline void build_row(const BondTable &t, int i, const ActiveBondRows &r, Weights weights)
+{
+  const std::size_t base = (std::size_t) i * r.slots;
+  double *s = r.constants + (std::size_t) kRowConstants<D> * i;
+  for (int q = 0; q < kRowConstants<D>; q++) s[q] = 0.0;
+  int n = 0;
+  for (int kk = 0; kk < t.bonds(i); kk++) {
+    if (!t.active(i, kk)) continue;
+    const std::size_t to = base + n;
+    const int j = t.partner_of(i, kk);
+    r.partner[to] = j;
+    double *g = r.g + D * to;
+    double kw = 0.0;
+    weights(kk, j, g, kw);
+    const double *X = t.X(i, kk);
+    for (int a = 0; a < D; a++) {
+      r.X[D * to + a] = X[a];
+      s[a] += g[a];
+    }
+    r.k[to] = kw;
+    n++;
+  }
+  r.count[i] = n;
+}
+
+// A D x D row-major block as padded columns (column c at c * kColumnLanes).
+template <int D> inline void to_columns(const double *block, double *columns)
+{
+  constexpr int L = kColumnLanes<D>;
+  for (int c = 0; c < D; c++)
+    for (int l = 0; l < L; l++) columns[L * c + l] = l < D ? block[D * l + c] : 0.0;
+}
+
+// Shape matrix M_i = sum_j g_ij (x) X_ij of eq. 4 (row-major D x D).
+template <int D> inline void row_shape_matrix(const ActiveBonds &a, int i, double *M)
+{
+  double acc[D * D] = {};
+  const std::size_t r = a.row(i);
+  for (int m = 0; m < a.count[i]; m++)
+    for (int p = 0; p < D; p++)
+      for (int q = 0; q < D; q++) acc[D * p + q] += a.g[D * (r + m) + p] * a.X[D * (r + m) + q];
+  for (int c = 0; c < D * D; c++) M[c] = acc[c];
+}
+
+// s_i = sum_j g_ij (row constant; the surface vector is L_i s_i, theory §2.4).
+template <int D> inline const double *row_gradient_sum(const ActiveBonds &a, int i)
+{
+  return a.constants + (std::size_t) kRowConstants<D> * i;
+}
+
+// ---------------------------------------------------------------------------------------
+// Packs: N doubles holding a D-vector, lanes D..N-1 zero.
+// ---------------------------------------------------------------------------------------
+
+// the packs are always inlined, so the ABI of passing a wide vector never applies
+#pragma GCC diagnostic ignored "-Wpsabi"
+#define GPD_ALWAYS_INLINE __attribute__((always_inline)) inline
+
+template <int N> struct ScalarPack {
+  double v[N];
+  GPD_ALWAYS_INLINE double operator[](int l) const { return v[l]; }
+  GPD_ALWAYS_INLINE double &operator[](int l) { return v[l]; }
+};
+template <int N> GPD_ALWAYS_INLINE ScalarPack<N> operator+(ScalarPack<N> a, const ScalarPack<N> &b)
+{
+  for (int l = 0; l < N; l++) a.v[l] = a.v[l] + b.v[l];
+  return a;
+}
+template <int N> GPD_ALWAYS_INLINE ScalarPack<N> operator-(ScalarPack<N> a, const ScalarPack<N> &b)
+{
+  for (int l = 0; l < N; l++) a.v[l] = a.v[l] - b.v[l];
+  return a;
+}
+template <int N> GPD_ALWAYS_INLINE ScalarPack<N> operator*(double s, ScalarPack<N> a)
+{
+  for (int l = 0; l < N; l++) a.v[l] = s * a.v[l];
+  return a;
+}
+template <int N> GPD_ALWAYS_INLINE ScalarPack<N> &operator+=(ScalarPack<N> &a, const ScalarPack<N> &b)
+{
+  for (int l = 0; l < N; l++) a.v[l] = a.v[l] + b.v[l];
+  return a;
+}
+
+typedef double HardwarePack2 __attribute__((vector_size(16)));
+typedef double HardwarePack4 __attribute__((vector_size(32)));
+
+template <class P> struct PackTraits;
+template <int N> struct PackTraits<ScalarPack<N>> {
+  static constexpr int lanes = N;
+};
+template <> struct PackTraits<HardwarePack2> {
+  static constexpr int lanes = 2;
+};
+template <> struct PackTraits<HardwarePack4> {
+  static constexpr int lanes = 4;
+};
+
+template <class P> GPD_ALWAYS_INLINE P pack_zero()
+{
+  P v;
+  for (int l = 0; l < PackTraits<P>::lanes; l++) v[l] = 0.0;
+  return v;
+}
+
+// D values from p, zero beyond: for a hardware pack wider than D, the lanes beyond D are
+// read (p must have them) and then cleared.
+template <class P, int D> GPD_ALWAYS_INLINE P pack_load(const double *p)
+{
+  constexpr int N = PackTraits<P>::lanes;
+  P v;
+  if constexpr (N == D) {
+    __builtin_memcpy(&v, p, sizeof(v));
+  } else if constexpr (sizeof(P) == N * sizeof(double) && !std::is_class<P>::value) {
+    __builtin_memcpy(&v, p, sizeof(v));
+    for (int l = D; l < N; l++) v[l] = 0.0;
+  } else {
+    for (int l = 0; l < N; l++) v[l] = l < D ? p[l] : 0.0;
+  }
+  return v;
+}
+
+// D values from p, zero beyond, without reading past p[D-1] (atom positions)
+template <class P, int D> GPD_ALWAYS_INLINE P pack_point(const double *p)
+{
+  P v = pack_zero<P>();
+  for (int l = 0; l < D; l++) v[l] = p[l];
+  return v;
+}
+
+// a padded column (lanes beyond D are stored zero)
+template <class P> GPD_ALWAYS_INLINE P pack_column(const double *p)
+{
+  P v;
+  __builtin_memcpy(&v, p, sizeof(v));
+  return v;
+}
+
+// ---------------------------------------------------------------------------------------
+// The three loops for one particle, over pack type P
+// ---------------------------------------------------------------------------------------
+
+// Pass 1: G_i = sum_j x_ij (x) g_ij (row-major D x D); F_i = G_i L_i^T. x: 3 per particle.
+template <int D, class P> GPD_ALWAYS_INLINE void deformation_sum_with(const ActiveBonds &a, const double *x, int i, double *G)
+{
+  P acc[D];
+  for (int p = 0; p < D; p++) acc[p] = pack_zero<P>();
+  const double *xi = x + 3 * (std::size_t) i;
+  const std::size_t r = a.row(i);
+  const int n = a.count[i];
+  const int *jj = a.partner + r;
+  const double *g = a.g + D * r;
+  for (int m = 0; m < n; m++) {
+    const double *xj = x + 3 * (std::size_t) jj[m];
+    const P gm = pack_load<P, D>(g + D * m);
+    for (int p = 0; p < D; p++) acc[p] += (xj[p] - xi[p]) * gm;
+  }
+  for (int p = 0; p < D; p++)
+    for (int q = 0; q < D; q++) G[D * p + q] = acc[p][q];
+}
+
+// Pass 2: hourglass sums of particle i (eqs. 12-13) over its active bonds whose partner is
+// not a fragment. Fc: every particle's F as padded columns (kColumnBlock<D> doubles).
+// Out: Q (row-major D x D), force (D); returns the particle's share of the energy
+// sum_j k |e|^2 / 4 when Energy (each bond is seen from both ends).
+template <int D, class P, bool Energy>
+GPD_ALWAYS_INLINE double hourglass_pass_with(const ActiveBonds &a, const double *x, const double *Fc,
+                                             const int *fragment, int i, double *Q, double *force)
+{
+  constexpr int L = kColumnLanes<D>;
+  constexpr int B = kColumnBlock<D>;
+  P q[D], Fi[D];
+  for (int c = 0; c < D; c++) q[c] = pack_zero<P>();
+  P fe = pack_zero<P>();
+  double energy = 0.0;
+  const double *xi = x + 3 * (std::size_t) i;
+  const P xiv = pack_point<P, D>(xi);
+  for (int c = 0; c < D; c++) Fi[c] = pack_column<P>(Fc + (std::size_t) B * i + L * c);
+  const std::size_t r = a.row(i);
+  const int n = a.count[i];
+  const int *jj = a.partner + r;
+  const double *X = a.X + D * r;
+  const double *k = a.k + r;
+  for (int m = 0; m < n; m++) {
+    const int j = jj[m];
+    if (fragment[j]) continue;    // no hourglass term across a free fragment
+    const double kw = k[m];
+    const double *Xm = X + D * m;
+    const double *Fj = Fc + (std::size_t) B * j;
+    P fx = Xm[0] * (Fi[0] + pack_column<P>(Fj));
+    for (int c = 1; c < D; c++) fx += Xm[c] * (Fi[c] + pack_column<P>(Fj + L * c));
+    const P e = (pack_point<P, D>(x + 3 * (std::size_t) j) - xiv) - 0.5 * fx;
+    if constexpr (Energy) {
+      double e2 = 0.0;
+      for (int p = 0; p < D; p++) e2 += e[p] * e[p];
+      energy += 0.25 * kw * e2;
+    }
+    const P ke = kw * e;
+    fe += ke;
+    for (int c = 0; c < D; c++) q[c] += Xm[c] * ke;    // column c of k e (x) X
+  }
+  for (int p = 0; p < D; p++) {
+    force[p] = fe[p];
+    for (int c = 0; c < D; c++) Q[D * p + c] = q[c][p];
+  }
+  return energy;
+}
+
+// Pass 3: f_i = V_i sum_j (A_i + A_j) g_ij (eq. 11). Ac: every particle's A as padded
+// columns.
+template <int D, class P>
+GPD_ALWAYS_INLINE void stress_force_with(const ActiveBonds &a, const double *Ac, int i, double Vi, double *f)
+{
+  constexpr int L = kColumnLanes<D>;
+  constexpr int B = kColumnBlock<D>;
+  P Ai[D], acc = pack_zero<P>();
+  for (int c = 0; c < D; c++) Ai[c] = pack_column<P>(Ac + (std::size_t) B * i + L * c);
+  const std::size_t r = a.row(i);
+  const int n = a.count[i];
+  const int *jj = a.partner + r;
+  const double *g = a.g + D * r;
+  for (int m = 0; m < n; m++) {
+    const double *Aj = Ac + (std::size_t) B * jj[m];
+    const double *gm = g + D * m;
+    P fij = gm[0] * (Ai[0] + pack_column<P>(Aj));
+    for (int c = 1; c < D; c++) fij += gm[c] * (Ai[c] + pack_column<P>(Aj + L * c));
+    acc += fij;
+  }
+  for (int p = 0; p < D; p++) f[p] = Vi * acc[p];
+}
+
+// ---------------------------------------------------------------------------------------
+// The loops as called by the pair: one set of functions per instruction set, chosen once
+// (bond_loops.cpp). Plain function pointers: a later Kokkos/GPU port replaces the table by
+// kernels over the same flat arrays.
+// ---------------------------------------------------------------------------------------
+
+template <int D> struct BondLoops {
+  void (*deformation_sum)(const ActiveBonds &, const double *x, int i, double *G) = nullptr;
+  double (*hourglass)(const ActiveBonds &, const double *x, const double *Fc, const int *fragment, int i, double *Q,
+                      double *force) = nullptr;
+  double (*hourglass_energy)(const ActiveBonds &, const double *x, const double *Fc, const int *fragment, int i,
+                             double *Q, double *force) = nullptr;
+  void (*stress_force)(const ActiveBonds &, const double *Ac, int i, double Vi, double *f) = nullptr;
+  const char *name = "";
+};
+
+// The fastest loops this CPU runs (wide = false: the portable ones); the same results.
+template <int D> BondLoops<D> bond_loops(bool wide);
+bool wide_vectors_available();
+
+// Pass 1 with the portable loops (also used by fixes for other fields, e.g. velocities).
+template <int D> inline void deformation_sum(const ActiveBonds &a, const double *x, int i, double *G)
+{
+  deformation_sum_with<D, ScalarPack<D>>(a, x, i, G);
+}
+
+// The force of one bond on i, stress part and hourglass part (for the virial, eqs. 11-12):
+// f_ij = V_i (A_i + A_j) g_ij + k e_ij, the hourglass part only between two particles that
+// are not fragments. Fc, Ac as padded columns.
+template <int D>
+inline void bond_force(const ActiveBonds &a, const double *x, const double *Fc, const double *Ac, const int *fragment,
+                       int i, int m, double Vi, double *xij, double *fij)
+{
+  constexpr int L = kColumnLanes<D>;
+  constexpr int B = kColumnBlock<D>;
+  const std::size_t s = a.row(i) + m;
+  const int j = a.partner[s];
+  const double *g = a.g + D * s, *X = a.X + D * s;
+  const double *Ai = Ac + (std::size_t) B * i, *Aj = Ac + (std::size_t) B * j;
+  const double *Fi = Fc + (std::size_t) B * i, *Fj = Fc + (std::size_t) B * j;
+  const bool hg = !fragment[i] && !fragment[j] && a.k[s] != 0.0;    // as in pass 2
+  for (int p = 0; p < D; p++) {
+    xij[p] = x[3 * (std::size_t) j + p] - x[3 * (std::size_t) i + p];
+    double fs = 0.0, fx = 0.0;
+    for (int c = 0; c < D; c++) {
+      fs += (Ai[L * c + p] + Aj[L * c + p]) * g[c];
+      fx += (Fi[L * c + p] + Fj[L * c + p]) * X[c];
+    }
+    fij[p] = Vi * fs + (hg ? a.k[s] * (xij[p] - 0.5 * fx) : 0.0);
+  }
+}
+
+}    // namespace gpd
+
+#endif
