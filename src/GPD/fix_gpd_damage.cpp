@@ -29,15 +29,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), softening(false), cone_auto(true), cone(0.0), smooth(false), contact(true),
+    Fix(lmp, narg, arg), softening(false), cone_auto(true), cone(0.0), smooth(false), contact(true), screen(true),
     flaws_applied(false), pair(nullptr), bonds(nullptr), col_cohesive(-1), col_face(-1), damage_stale(0), nmax(0),
-    sigma(nullptr), damage(nullptr), ndamage(0)
+    sigma(nullptr), damage(nullptr), ndamage(0), lambda_min(nullptr), mixed(nullptr), lambda_ready(false)
 {
   // strength overrides per type: 'type T' selects the types that the strength keywords after
   // it apply to (all types before any 'type')
@@ -77,6 +78,12 @@ FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
     } else if (key == "contact") {
       need(1, "yes or no");
       contact = utils::logical(FLERR, arg[iarg + 1], false, lmp) == 1;
+      iarg += 2;
+    } else if (key == "screen") {
+      need(1, "yes or no");
+      if (strcmp(arg[iarg + 1], "yes") != 0 && strcmp(arg[iarg + 1], "no") != 0)
+        error->all(FLERR, "fix gpd/damage: screen must be yes or no (got '{}')", arg[iarg + 1]);
+      screen = utils::logical(FLERR, arg[iarg + 1], false, lmp) == 1;
       iarg += 2;
     } else if (key == "smooth") {
       need(1, "yes or no");
@@ -148,7 +155,7 @@ FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
     } else {
       error->all(FLERR,
                  "fix gpd/damage: unknown keyword '{}'; known: every, law, G_f, cone, smooth, contact, "
-                 "weibull, flaw, type, sigma_t, sigma_c, m_b, s, a, force_a",
+                 "screen, weibull, flaw, type, sigma_t, sigma_c, m_b, s, a, force_a",
                  key);
     }
   }
@@ -161,7 +168,7 @@ FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
   peratom_flag = 1;
   size_peratom_cols = 0;
   peratom_freq = 1;    // D_i changes only when bonds are evaluated and migrates with atoms
-  maxexchange = 1;
+  maxexchange = 3;
   restart_global = 1;
   comm_forward = 6;
   grow_work();
@@ -194,6 +201,8 @@ FixGPDDamage::~FixGPDDamage()
   atom->delete_callback(id, Atom::GROW);
   memory->destroy(sigma);
   memory->destroy(damage);
+  memory->destroy(lambda_min);
+  memory->destroy(mixed);
 }
 
 int FixGPDDamage::setmask()
@@ -215,7 +224,13 @@ void FixGPDDamage::grow_arrays(int n)
 {
   const int old = ndamage;
   memory->grow(damage, n, "gpd/damage:damage");
-  for (int i = old; i < n; i++) damage[i] = 0.0;
+  memory->grow(lambda_min, n, "gpd/damage:lambda_min");
+  memory->grow(mixed, n, "gpd/damage:mixed");
+  for (int i = old; i < n; i++) {
+    damage[i] = 0.0;
+    lambda_min[i] = 0.0;
+    mixed[i] = 1.0;
+  }
   ndamage = n;
   vector_atom = damage;
 }
@@ -223,18 +238,24 @@ void FixGPDDamage::grow_arrays(int n)
 void FixGPDDamage::copy_arrays(int i, int j, int)
 {
   damage[j] = damage[i];
+  lambda_min[j] = lambda_min[i];
+  mixed[j] = mixed[i];
 }
 
 int FixGPDDamage::pack_exchange(int i, double *buf)
 {
   buf[0] = damage[i];
-  return 1;
+  buf[1] = lambda_min[i];
+  buf[2] = mixed[i];
+  return 3;
 }
 
 int FixGPDDamage::unpack_exchange(int nlocal, double *buf)
 {
   damage[nlocal] = buf[0];
-  return 1;
+  lambda_min[nlocal] = buf[1];
+  mixed[nlocal] = buf[2];
+  return 3;
 }
 
 void FixGPDDamage::init()
@@ -292,8 +313,41 @@ void FixGPDDamage::setup_pre_force(int)
     if (comm->me == 0)
       utils::logmesg(lmp, "fix gpd/damage: law {}, cone {:.4g} deg{}\n", softening ? "softening" : "brittle",
                      cone * 180.0 / M_PI, cone_auto ? " (auto)" : "");
+    if (screen) screen_bounds();
   }
   update_damage();
+}
+
+/* ----------------------------------------------------------------------
+   screen yes: the bounds that let evaluate() skip a particle with all its bonds. The factors
+   of a bond never change and bonds only break, so the smallest factor of an atom's bonds is
+   computed once (a new fix, e.g. after a restart, computes it again); types may have changed
+   between runs, so the partners' types are looked at in every set-up. A partner not known
+   here counts as one of another type (its bonds are never skipped as a whole).
+------------------------------------------------------------------------- */
+
+void FixGPDDamage::screen_bounds()
+{
+  const int nlocal = atom->nlocal;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  const gpd::SolidModel &model = pair->model();
+  const gpd::BondTable t = bonds->table();
+  for (int i = 0; i < nlocal; i++) {
+    if (!lambda_ready) {
+      double lo = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < t.bonds(i); k++) lo = std::min(lo, heterogeneity.factor(tag[i], bonds->partner_tag(i, k)));
+      lambda_min[i] = lo;
+    }
+    bool other = false;
+    for (int k = 0; k < t.bonds(i) && !other; k++) {
+      if (!t.intact(i, k)) continue;
+      const int j = t.partner_of(i, k);
+      other = j < 0 || (type[j] != type[i] && model.has_material(type[j]));
+    }
+    mixed[i] = other ? 1.0 : 0.0;
+  }
+  lambda_ready = true;
 }
 
 /* ----------------------------------------------------------------------
@@ -439,15 +493,39 @@ void FixGPDDamage::evaluate()
   // gauges of the elastic domain (eq. 22e): bonds between particles well inside it are skipped
   const int nall = nlocal + atom->nghost;
   const int dim = domain->dimension;
-  gauge.resize(nall);
-  for (int i = 0; i < nall; i++) {
+  auto exact_gauge = [&](int i) {
     const int ti = type[i];
-    gauge[i] = model.has_material(ti) ? gpd::failure_gauge(strength[ti].hb, strength[ti].sigma_t,
-                                                           gpd::from_voigt(Eigen::Map<const gpd::Voigt6>(sigma[i])), dim)
-                                      : 0.0;
+    return model.has_material(ti) ? gpd::failure_gauge(strength[ti].hb, strength[ti].sigma_t,
+                                                       gpd::from_voigt(Eigen::Map<const gpd::Voigt6>(sigma[i])), dim)
+                                  : 0.0;
+  };
+  // screen yes first skips the particles whose bonds all pass the gauge test: the gauge of
+  // every partner is at most the largest bound on this rank (local and ghost atoms), every
+  // bond's factor at least the particle's smallest. The bounds need no eigen solver; the
+  // gauges themselves (< 0: not yet computed) only for the bonds tested one by one
+  const bool by_particle = screen && lambda_ready;
+  double b_max = 0.0;
+  gauge.resize(nall);
+  if (by_particle) {
+    bound.resize(nall);
+    for (int i = 0; i < nall; i++) {
+      const int ti = type[i];
+      bound[i] = model.has_material(ti)
+          ? gpd::failure_gauge_bound(strength[ti].hb, strength[ti].sigma_t,
+                                     gpd::from_voigt(Eigen::Map<const gpd::Voigt6>(sigma[i])), dim)
+          : 0.0;
+      gauge[i] = -1.0;
+    }
+    b_max = gpd::largest_gauge(bound.data(), nall);
+  } else {
+    for (int i = 0; i < nall; i++) gauge[i] = exact_gauge(i);
   }
+  auto gauge_of = [&](int i) {
+    if (gauge[i] < 0.0) gauge[i] = exact_gauge(i);
+    return gauge[i];
+  };
   // the smallest Weibull factor any bond can have is not bounded: with weibull, the screen
-  // uses the bond's own factor, drawn only when the gauges come close
+  // of a bond uses its own factor, drawn only when the gauges come close
 
   double **x = atom->x;
   const int *mask = atom->mask;
@@ -455,12 +533,14 @@ void FixGPDDamage::evaluate()
   double *cohesive = softening ? bonds->bond_column(col_cohesive) : nullptr;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit) || !model.has_material(type[i])) continue;
+    if (by_particle && mixed[i] == 0.0 && gpd::bonds_screened(bound[i], b_max, lambda_min[i], SCREEN_MARGIN))
+      continue;
     for (int k = 0; k < t.bonds(i); k++) {
       if (!t.intact(i, k)) continue;
       const int j = t.partner_of(i, k);
       if (j < 0 || !(mask[j] & groupbit) || !model.has_material(type[j])) continue;
       const bool same_strength = type[i] == type[j];
-      const double gmean = 0.5 * (gauge[i] + gauge[j]);
+      const double gmean = 0.5 * (gauge_of(i) + gauge_of(j));
       if (same_strength && heterogeneity.uniform() && gmean < SCREEN_MARGIN) continue;
       // the bond direction from the lower to the higher atom ID: both ends test the same
       // planes and find the same failure plane
@@ -651,6 +731,6 @@ void FixGPDDamage::restart(char *buf)
 
 double FixGPDDamage::memory_usage()
 {
-  return (double) nmax * 6 * sizeof(double) + (double) ndamage * sizeof(double) +
-      (double) (smoothed.capacity() + gauge.capacity() + area.capacity()) * sizeof(double);
+  return (double) nmax * 6 * sizeof(double) + (double) ndamage * 3 * sizeof(double) +
+      (double) (smoothed.capacity() + gauge.capacity() + bound.capacity() + area.capacity()) * sizeof(double);
 }

@@ -67,6 +67,7 @@ class FixGPDDamage : public Fix {
   double cone;           // half-angle of the planes a bond stands for, radians (eq. 22b)
   bool smooth;           // judge bonds by the kernel-averaged stress (eq. 21a)
   bool contact;          // add a frictionless fix gpd/friction for the crack faces (contact_id)
+  bool screen;           // skip whole particles whose bonds all pass the gauge screen
   std::string contact_id;
   bool flaws_applied;
 
@@ -81,16 +82,25 @@ class FixGPDDamage : public Fix {
   double **sigma;                 // Cauchy stress of local and ghost atoms (Voigt), work array
   std::vector<double> smoothed;   // work array, 6 per local atom
   std::vector<double> gauge;      // failure gauge of local and ghost atoms, work array
+  std::vector<double> bound;      // upper bound of the gauge of local and ghost atoms, work array
   std::vector<double> area;       // crack-area share of local and ghost atoms (eq. 24b)
   double cohesive_work_local = 0.0;    // work done on the cohesive law by this rank's bonds
   bool in_setup = false;
   GPDCommFields comm_fields;
   double *damage;       // per-atom D_i (eq. 24), migrates with the atoms
-  int ndamage;          // rows allocated in damage
+  int ndamage;          // rows allocated in damage, lambda_min and mixed
+  // screen yes: per atom the smallest strength factor of its bonds (computed once, when the
+  // bonds exist) and 1 if a partner has another type with a material (such bonds are never
+  // screened; at each run's set-up); both migrate with the atoms, 0 and 1 (skip nothing) for
+  // an atom not yet seen
+  double *lambda_min;
+  double *mixed;
+  bool lambda_ready;
 
   void apply_flaws();
   void evaluate();
   void update_damage();
+  void screen_bounds();
   void set_face_normal(const struct GPDSolidState &solid, int i, int j, size_t slot, const gpd::Vec3 &m);
   double automatic_cone();
   void grow_work();

@@ -249,6 +249,9 @@ void FixGPDFriction::init_list(int, NeighList *ptr)
 
 void FixGPDFriction::setup(int vflag)
 {
+  // the crack-face normals, if fix gpd/damage keeps them (registered at its init, which may
+  // come after this fix's): looked up once per run, not per step
+  col_face = bonds ? bonds->find_column("face_normal") : -1;
   if (forces_step < 0 || forces_step != update->ntimestep || !bonds || !bonds->created()) {
     post_force(vflag);
     return;
@@ -293,7 +296,6 @@ void FixGPDFriction::post_force(int)
   fragments = bonds->broken_total() > 0.0 && list;
   if (fragments) never_bonded_candidates();
   // crack faces: the rate of the sides' deformation from the predicted velocities (eq. 30b)
-  col_face = bonds->find_column("face_normal");
   if (bonds->broken_total() > 0.0) {
     if (dim == 2)
       face_rates<2>();

@@ -8,8 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <set>
 #include <vector>
@@ -521,6 +523,73 @@ TEST(BondFailure, GaugeBoundsBondFailure)
     }
   }
   EXPECT_GT(failed, 1000);    // the bound was exercised
+}
+
+// The bound of fix gpd/damage's particle screen: at least the gauge, exact in 2D and for a
+// stress with two equal minor principal values (the tension cut-off governs), and within the
+// spread of the principal stresses of the gauge otherwise.
+TEST(BondFailure, GaugeBoundIsAtLeastTheGauge)
+{
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (double a : {0.5, 0.6}) {
+    const gpd::HoekBrown hb = make_hb(100e6, 20.0, 0.8, a);
+    const double st = 0.7 * hb.tensile_limit();
+    for (int dim : {2, 3}) {
+      for (int c = 0; c < 4000; ++c) {
+        const Mat3 s = rotated_stress(rng, 10e6 * u(rng), 80e6 * u(rng), 150e6 * u(rng), dim == 2);
+        const double g = gpd::failure_gauge(hb, st, s, dim), b = gpd::failure_gauge_bound(hb, st, s, dim);
+        if (dim == 2)
+          EXPECT_EQ(b, g);
+        else
+          EXPECT_GE(b, g * (1.0 - 1e-12));
+      }
+    }
+    // uniaxial strain in tension: the major principal stress is bounded exactly
+    const Mat3 s = rotated_stress(rng, 2e6, 0.5e6, 0.5e6, false);
+    EXPECT_NEAR(gpd::failure_gauge_bound(hb, st, s, 3), gpd::failure_gauge(hb, st, s, 3), 1e-12);
+  }
+  // s = 0 bounds nothing
+  const gpd::HoekBrown h0 = make_hb(100e6, 20.0, 0.0, 0.5);
+  EXPECT_TRUE(std::isinf(gpd::failure_gauge_bound(h0, 1e6, Mat3::Zero(), 3)));
+}
+
+// The particle screen skips a particle only when the test of each of its bonds would skip
+// that bond: g_max is the largest partner gauge, lambda_min the smallest factor, also for
+// values one ulp apart and for NaN or infinite gauges.
+TEST(BondFailure, ParticleScreenImpliesEveryBondScreen)
+{
+  const double margin = 1.0 - 1e-9;
+  auto bond_screened = [&](double gi, double gj, double lambda) { return 0.5 * (gi + gj) < margin * lambda; };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int skipped = 0;
+  for (int c = 0; c < 20000; ++c) {
+    const int n = 1 + (int) (u01(rng) * 30);
+    std::vector<double> g(n), lambda(n);
+    const double scale = u01(rng) < 0.5 ? 1.0 : 0.1;
+    for (int k = 0; k < n; ++k) {
+      g[k] = scale * u01(rng);
+      lambda[k] = 0.3 + u01(rng);
+      // near ties, where rounding decides
+      if (k > 0 && u01(rng) < 0.3) g[k] = std::nextafter(g[k - 1], 2.0);
+      if (k > 0 && u01(rng) < 0.3) lambda[k] = std::nextafter(lambda[k - 1], 0.0);
+    }
+    const double gi = scale * u01(rng);
+    const double g_max = gpd::largest_gauge(g.data(), n);
+    const double lmin = *std::min_element(lambda.begin(), lambda.end());
+    if (!gpd::bonds_screened(gi, g_max, lmin, margin)) continue;
+    ++skipped;
+    for (int k = 0; k < n; ++k) EXPECT_TRUE(bond_screened(gi, g[k], lambda[k]));
+  }
+  EXPECT_GT(skipped, 5000);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const std::vector<double> with_nan = {0.1, nan, 0.2}, with_inf = {0.1, inf};
+  EXPECT_TRUE(std::isinf(gpd::largest_gauge(with_nan.data(), 3)));
+  EXPECT_TRUE(std::isinf(gpd::largest_gauge(with_inf.data(), 2)));
+  EXPECT_FALSE(gpd::bonds_screened(nan, 0.1, 1.0, margin));
+  EXPECT_FALSE(gpd::bonds_screened(0.1, inf, 1.0, margin));
+  EXPECT_DOUBLE_EQ(gpd::largest_gauge(with_inf.data(), 1), 0.1);
 }
 
 // Simple cubic lattice, support 3 dx: with the covering cone the first bond of a uniform

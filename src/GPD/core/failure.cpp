@@ -99,21 +99,10 @@ PlaneFailure bond_failure(const HoekBrown &hb, double sigma_t, double lambda, co
   return best;
 }
 
-double failure_gauge(const HoekBrown &hb, double sigma_t, const Mat3 &sigma, int dim)
+// The gauge of a stress with major and minor principal stresses s_max >= s_min (tension
+// positive): the criterion involves only these two.
+static double gauge_of_extremes(const HoekBrown &hb, double sigma_t, double s_max, double s_min)
 {
-  if (!(hb.s > 0.0)) return std::numeric_limits<double>::infinity();
-  double s_max, s_min;
-  if (dim == 2) {
-    const double c = 0.5 * (sigma(0, 0) + sigma(1, 1));
-    const double r = std::hypot(0.5 * (sigma(0, 0) - sigma(1, 1)), sigma(0, 1));
-    s_max = c + r;
-    s_min = c - r;
-  } else {
-    Eigen::SelfAdjointEigenSolver<Mat3> es;
-    es.computeDirect(sigma, Eigen::EigenvaluesOnly);
-    s_min = es.eigenvalues()(0);
-    s_max = es.eigenvalues()(2);
-  }
   double gauge = s_max > 0.0 ? s_max / sigma_t : 0.0;    // tension cut-off
   const double s1 = -s_min, s3 = -s_max;                 // compression positive
   const double diff = s1 - s3;
@@ -145,6 +134,34 @@ double failure_gauge(const HoekBrown &hb, double sigma_t, const Mat3 &sigma, int
   // beyond the tip (base <= 0) the state is outside too: the tip scaling bounds the gauge
   if (s3 < 0.0) t_hb = std::max(t_hb, -s3 / hb.tensile_limit());
   return std::max(gauge, t_hb);
+}
+
+double failure_gauge(const HoekBrown &hb, double sigma_t, const Mat3 &sigma, int dim)
+{
+  if (!(hb.s > 0.0)) return std::numeric_limits<double>::infinity();
+  double s_max, s_min;
+  if (dim == 2) {
+    const double c = 0.5 * (sigma(0, 0) + sigma(1, 1));
+    const double r = std::hypot(0.5 * (sigma(0, 0) - sigma(1, 1)), sigma(0, 1));
+    s_max = c + r;
+    s_min = c - r;
+  } else {
+    Eigen::SelfAdjointEigenSolver<Mat3> es;
+    es.computeDirect(sigma, Eigen::EigenvaluesOnly);
+    s_min = es.eigenvalues()(0);
+    s_max = es.eigenvalues()(2);
+  }
+  return gauge_of_extremes(hb, sigma_t, s_max, s_min);
+}
+
+double failure_gauge_bound(const HoekBrown &hb, double sigma_t, const Mat3 &sigma, int dim)
+{
+  if (dim == 2) return failure_gauge(hb, sigma_t, sigma, dim);
+  if (!(hb.s > 0.0)) return std::numeric_limits<double>::infinity();
+  // every eigenvalue d of a deviator s has d^2 <= 2/3 |s|^2 (the others sum to -d)
+  const double p = sigma.trace() / 3.0;
+  const double r = std::sqrt(2.0 / 3.0 * (sigma - p * Mat3::Identity()).squaredNorm());
+  return gauge_of_extremes(hb, sigma_t, p + r, p - r);
 }
 
 }    // namespace gpd

@@ -10,6 +10,7 @@
 #include "hoek_brown.h"
 #include "types.h"
 
+#include <limits>
 
 namespace gpd {
 
@@ -58,6 +59,31 @@ PlaneFailure bond_failure(const HoekBrown &hb, double sigma_t, double lambda, co
 // Weibull factor lambda when (g_i + g_j) / 2 >= lambda. Used to skip bonds that cannot fail.
 // Infinite when s = 0 (the origin is on the envelope: nothing can be skipped).
 double failure_gauge(const HoekBrown &hb, double sigma_t, const Mat3 &sigma, int dim);
+
+// An upper bound of failure_gauge without an eigen solver: in 3D the gauge of the extreme
+// principal stresses p +- sqrt(2/3) |dev sigma| (p the mean stress), which bound the true
+// ones; the gauge grows with the major and falls with the minor principal stress, and the
+// criterion involves only these two. In 2D the gauge itself (it needs no eigen solver).
+double failure_gauge_bound(const HoekBrown &hb, double sigma_t, const Mat3 &sigma, int dim);
+
+// The largest of n gauges (or bounds); infinite if one is NaN (a NaN bounds nothing).
+inline double largest_gauge(const double *g, int n)
+{
+  double g_max = 0.0;
+  for (int k = 0; k < n; ++k)
+    if (!(g[k] <= g_max)) g_max = g[k] > g_max ? g[k] : std::numeric_limits<double>::infinity();
+  return g_max;
+}
+
+// The gauge test (eq. 22e) of all bonds of a particle at once: b_i bounds its gauge, b_max
+// the gauge of each partner, lambda_min is at most each bond's factor. A bond that can fail
+// has (g_i + g_j) / 2 >= lambda_ij >= lambda_min; `margin` (just below 1) covers round-off,
+// as in the test of a single bond, (g_i + g_j) / 2 < margin lambda_ij. A NaN or infinite
+// bound skips nothing.
+inline bool bonds_screened(double b_i, double b_max, double lambda_min, double margin)
+{
+  return 0.5 * (b_i + b_max) < margin * lambda_min;
+}
 
 }    // namespace gpd
 
