@@ -535,12 +535,13 @@ void FixGPDDamage::evaluate()
     if (!(mask[i] & groupbit) || !model.has_material(type[i])) continue;
     if (by_particle && mixed[i] == 0.0 && gpd::bonds_screened(bound[i], b_max, lambda_min[i], SCREEN_MARGIN))
       continue;
+    const double g_i = gauge_of(i);
     for (int k = 0; k < t.bonds(i); k++) {
       if (!t.intact(i, k)) continue;
       const int j = t.partner_of(i, k);
       if (j < 0 || !(mask[j] & groupbit) || !model.has_material(type[j])) continue;
       const bool same_strength = type[i] == type[j];
-      const double gmean = 0.5 * (gauge_of(i) + gauge_of(j));
+      const double gmean = 0.5 * (g_i + gauge_of(j));
       if (same_strength && heterogeneity.uniform() && gmean < SCREEN_MARGIN) continue;
       // the bond direction from the lower to the higher atom ID: both ends test the same
       // planes and find the same failure plane
