@@ -249,14 +249,15 @@ def write_markdown(path, meta, table, results):
     L.append(f"Machine load: at start `{m['uptime_start']}`; at end `{m.get('uptime_end', '?')}`; "
              f"1-min load average before the runs {min(r['load1_before'] for r in results):.2f} to "
              f"{max(r['load1_before'] for r in results):.2f}.\n")
-    L.append("| case | Pair s | Modify s | Modify/Pair | fix cost / Pair | loop increase / Pair "
+    L.append("| case | Pair s | Modify s | Neigh ms | Modify/Pair | fix cost / Pair | loop increase / Pair "
              "| fix ns/particle-step | target |")
-    L.append("|---|---|---|---|---|---|---|---|")
+    L.append("|---|---|---|---|---|---|---|---|---|")
     for case, e in table.items():
         spread = ""
         if e["fix_over_pair_all"]:
             spread = f" ({100 * min(e['fix_over_pair_all']):.1f} to {100 * max(e['fix_over_pair_all']):.1f})"
-        L.append(f"| {e['label']} | {e['pair_s']:.3f} | {e['modify_s']:.3f} | {100 * e['modify_over_pair']:.1f} % "
+        L.append(f"| {e['label']} | {e['pair_s']:.3f} | {e['modify_s']:.3f} | {1e3 * e['neigh_s']:.2f} "
+                 f"| {100 * e['modify_over_pair']:.1f} % "
                  f"| {fmt(e['fix_over_pair'] and 100 * e['fix_over_pair'], '.1f', '-')}"
                  f"{' %' if e['fix_over_pair'] is not None else ''}{spread} "
                  f"| {fmt(e['loop_increase_over_pair'] and 100 * e['loop_increase_over_pair'], '.1f', '-')}"
@@ -271,6 +272,10 @@ def write_markdown(path, meta, table, results):
              if REFERENCE in table else "")
     L.append("* loop increase / Pair: (loop time of the case - loop time of the nve case) / Pair; it "
              "includes the noise of the Pair section itself (a few %), so it is the looser figure.")
+    L.append(f"* Neigh: {meta['steps'] // meta['rebuild_every']} reneighbourings; the pair needs no neighbour "
+             "list, and with fix gpd/friction (also the frictionless one fix gpd/damage adds) LAMMPS bins "
+             "the atoms at each reneighbouring for its occasional list, which is built only once bonds "
+             "are broken.")
     L.append(f"* Pair: {table[REFERENCE]['pair_ns_per_particle_step']:.0f} ns per particle-step, "
              f"{fmt(table[REFERENCE]['bonds_per_particle'], '.0f')} bonds per particle."
              if REFERENCE in table else "")
