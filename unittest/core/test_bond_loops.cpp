@@ -1,5 +1,5 @@
-// The rearranged bond loops (core/bond_loops.h, theory eqs. 16a-16c) against the reference
-// passes of corrected_sph.h on an irregular cloud with broken bonds and fragments, and the
+// The bond loops over rows of active bonds (core/bond_loops.h, theory section 2.11) against
+// the reference passes of corrected_sph.h on an irregular cloud with broken bonds and fragments, and the
 // portable loops against the wide-vector ones (the same bits).
 #include "bond_cloud.h"
 #include "bond_loops.h"
