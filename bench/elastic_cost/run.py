@@ -38,6 +38,9 @@ from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+import benchlib  # noqa: E402  (machine and log helpers shared by bench/)
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 WORK = HERE / "work"
@@ -184,31 +187,11 @@ def lmp_command(ranks):
 
 
 def parse_log(text):
-    out = {}
-    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
-    # the timed run is the last one with steps > 0
-    timed = [l for l in loops if int(l[2]) > 0]
-    if not timed:
-        raise RuntimeError("no timed run in log")
-    lt, procs, steps, natoms = timed[-1]
-    out.update(loop=float(lt), procs=int(procs), steps=int(steps), natoms=int(natoms))
-    # timing breakdown of that run: the block right after its Loop line
-    idx = text.rfind(f"Loop time of {lt}")
-    block = text[idx: idx + 3000]
-    for sec in ("Pair", "Bond", "Neigh", "Comm", "Output", "Modify"):
-        m = re.search(rf"^{sec}\s*\|\s*([0-9.eE+-]+)\s*\|\s*([0-9.eE+-]+)\s*\|", block, re.M)
-        if m:
-            out[sec.lower()] = float(m.group(2))      # average over ranks
-    m = re.search(r"^Other\s*\|\s*\|\s*([0-9.eE+-]+)", block, re.M)
-    if m:
-        out["other"] = float(m.group(1))
-    m = re.search(r"Neighbor list builds = (\d+)", block)
-    out["neigh_builds"] = int(m.group(1)) if m else None
+    out, idx = benchlib.last_timed_run(text)
     # memory of the timed run: the last report before its Loop line
-    mems = re.findall(r"Per MPI rank memory allocation \(min/avg/max\) = ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) Mbytes",
-                      text[:idx])
+    mems = [m for m, at in benchlib.memory_reports(text) if at < idx]
     if mems:
-        out["mem_avg_mb"], out["mem_max_mb"] = float(mems[-1][1]), float(mems[-1][2])
+        out["mem_avg_mb"], out["mem_max_mb"] = mems[-1][1], mems[-1][2]
     # bonds / neighbours per particle
     m = re.search(r"created \d+ virtual bonds \(([0-9.]+) per particle", text)
     if m:
@@ -404,28 +387,7 @@ def fmt(x, spec):
 
 
 def machine_info():
-    info = dict(date=datetime.datetime.now().astimezone().isoformat(timespec="seconds"),
-                host=platform.node(), platform=platform.platform(), python=sys.version.split()[0],
-                nproc=os.cpu_count())
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                info["cpu"] = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    try:
-        info["loadavg_start"] = open("/proc/loadavg").read().split()[:3]
-    except OSError:
-        pass
-    try:
-        info["git_commit"] = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
-                                            capture_output=True, text=True).stdout.strip()
-        info["git_dirty_src"] = bool(subprocess.run(["git", "status", "--porcelain", "src"], cwd=ROOT,
-                                                    capture_output=True, text=True).stdout.strip())
-    except OSError:
-        pass
-    return info
+    return benchlib.machine_info()
 
 
 def write_markdown(path, meta, cost, errors):

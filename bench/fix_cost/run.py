@@ -46,6 +46,9 @@ import sys
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+import benchlib  # noqa: E402  (machine and log helpers shared by bench/)
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 WORK = HERE / "work"
@@ -122,22 +125,7 @@ def make_input(case, n, steps):
 
 
 def parse_log(text):
-    out = {}
-    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
-    timed = [l for l in loops if int(l[2]) > 0]
-    if not timed:
-        raise RuntimeError("no timed run in the log")
-    lt, procs, steps, natoms = timed[-1]
-    out.update(loop=float(lt), procs=int(procs), steps=int(steps), natoms=int(natoms))
-    idx = text.rfind(f"Loop time of {lt}")
-    block = text[idx: idx + 3000]
-    for sec in ("Pair", "Neigh", "Comm", "Output", "Modify"):
-        m = re.search(rf"^{sec}\s*\|\s*([0-9.eE+-]+)\s*\|\s*([0-9.eE+-]+)\s*\|", block, re.M)
-        out[sec.lower()] = float(m.group(2)) if m else 0.0
-    m = re.search(r"^Other\s*\|\s*\|\s*([0-9.eE+-]+)", block, re.M)
-    out["other"] = float(m.group(1)) if m else 0.0
-    m = re.search(r"Neighbor list builds = (\d+)", block)
-    out["neigh_builds"] = int(m.group(1)) if m else None
+    out, _ = benchlib.last_timed_run(text, missing=0.0)
     m = re.search(r"created \d+ virtual bonds \(([0-9.]+) per particle", text)
     if m:
         out["bonds_per_particle"] = float(m.group(1))
@@ -208,24 +196,7 @@ def aggregate(results):
 
 
 def machine_info():
-    info = dict(date=datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-                platform=platform.platform(), python=sys.version.split()[0], nproc=os.cpu_count())
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                info["cpu"] = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    info["uptime_start"] = uptime()
-    try:
-        info["git_commit"] = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
-                                            capture_output=True, text=True).stdout.strip()
-        info["git_dirty_src"] = bool(subprocess.run(["git", "status", "--porcelain", "src"], cwd=ROOT,
-                                                    capture_output=True, text=True).stdout.strip())
-    except OSError:
-        pass
-    return info
+    return dict(benchlib.machine_info(utc=True), uptime_start=uptime())
 
 
 def uptime():

@@ -50,6 +50,9 @@ from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+import benchlib  # noqa: E402  (machine and log helpers shared by bench/)
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 WORK = HERE / "work"
@@ -341,10 +344,7 @@ def lmp_command(ranks):
 
 def parse_log(text):
     out = {}
-    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
-    timed = [l for l in loops if int(l[2]) > 0]
-    if not timed:
-        raise RuntimeError("no timed run in log")
+    timed = benchlib.timed_runs(text)
     lt, procs, steps, natoms = timed[-1]
     # the static problem has two timed runs (ramp, hold): cost = their sum
     out.update(loop=sum(float(l[0]) for l in timed), procs=int(procs),
@@ -352,10 +352,9 @@ def parse_log(text):
     idx = text.rfind(f"Loop time of {lt}")
     pairs = re.findall(r"^Pair\s*\|\s*([0-9.eE+-]+)\s*\|\s*([0-9.eE+-]+)\s*\|", text, re.M)
     out["pair"] = sum(float(p[1]) for p in pairs) if pairs else None
-    mems = re.findall(r"Per MPI rank memory allocation \(min/avg/max\) = ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) Mbytes",
-                      text[:idx])
+    mems = [m for m, at in benchlib.memory_reports(text) if at < idx]
     if mems:
-        out["mem_avg_mb"] = float(mems[-1][1])
+        out["mem_avg_mb"] = mems[-1][1]
     m = re.search(r"created \d+ virtual bonds \(([0-9.]+) per particle", text)
     if m:
         out["bonds_per_particle"] = float(m.group(1))
@@ -561,24 +560,7 @@ def fmt_target(t, target=TARGET):
 
 
 def machine_info():
-    info = dict(date=datetime.datetime.now().astimezone().isoformat(timespec="seconds"),
-                platform=platform.platform(), python=sys.version.split()[0], nproc=os.cpu_count())
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                info["cpu"] = line.split(":", 1)[1].strip()
-                break
-        info["loadavg_start"] = open("/proc/loadavg").read().split()[:3]
-    except OSError:
-        pass
-    try:
-        info["git_commit"] = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
-                                            capture_output=True, text=True).stdout.strip()
-        info["git_dirty_src"] = bool(subprocess.run(["git", "status", "--porcelain", "src"], cwd=ROOT,
-                                                    capture_output=True, text=True).stdout.strip())
-    except OSError:
-        pass
-    return info
+    return benchlib.machine_info()
 
 
 def write_markdown(path, meta, series, comparisons, results):

@@ -38,6 +38,9 @@ import sys
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+import benchlib  # noqa: E402  (machine and log helpers shared by bench/)
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 WORK = HERE / "work"
@@ -199,29 +202,14 @@ def child(case_dir):
 # parent: run a case, parse its log
 # ---------------------------------------------------------------------------------------------
 def parse_log(text):
-    out = {}
-    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
-    timed = [l for l in loops if int(l[2]) > 0]
-    if not timed:
-        raise RuntimeError("no timed run in log")
-    lt, procs, steps, natoms = timed[-1]
-    out.update(loop=float(lt), procs=int(procs), steps=int(steps), natoms=int(natoms))
-    idx = text.rfind(f"Loop time of {lt}")
+    out, idx = benchlib.last_timed_run(text)
     block = text[idx: idx + 3000]
-    for sec in ("Pair", "Neigh", "Comm", "Output", "Modify"):
-        m = re.search(rf"^{sec}\s*\|\s*([0-9.eE+-]+)\s*\|\s*([0-9.eE+-]+)\s*\|", block, re.M)
-        if m:
-            out[sec.lower()] = float(m.group(2))
-    m = re.search(r"^Other\s*\|\s*\|\s*([0-9.eE+-]+)", block, re.M)
-    if m:
-        out["other"] = float(m.group(1))
     m = re.search(r"Nghost:\s+([0-9.eE+-]+) ave", block)
     out["nghost"] = float(m.group(1)) if m else None
-    num = r"([0-9.]+(?:[eE][+-]?[0-9]+)?)"          # LAMMPS prints 1.069e+04 above 10^4 MB
-    mems = re.findall(rf"Per MPI rank memory allocation \(min/avg/max\) = {num} \| {num} \| {num} Mbytes", text)
+    mems = [m for m, _ in benchlib.memory_reports(text)]
     if mems:   # first: set-up of run 0 (bonds just made), last: set-up of the timed run
-        out["lammps_mem_bonds_mib"] = float(mems[0][1])
-        out["lammps_mem_timed_mib"] = float(mems[-1][1])
+        out["lammps_mem_bonds_mib"] = mems[0][1]
+        out["lammps_mem_timed_mib"] = mems[-1][1]
     m = re.search(r"created (\d+) virtual bonds \(([0-9.]+) per particle", text)
     if m:
         out["bonds_per_particle"] = float(m.group(2))
@@ -424,27 +412,7 @@ def fmt(x, spec):
 
 
 def machine_info():
-    info = dict(date=datetime.datetime.now().astimezone().isoformat(timespec="seconds"),
-                platform=platform.platform(), python=sys.version.split()[0], nproc=os.cpu_count())
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                info["cpu"] = line.split(":", 1)[1].strip()
-                break
-        for line in open("/proc/meminfo"):
-            if line.startswith("MemTotal"):
-                info["mem_total_gib"] = int(line.split()[1]) / 1024 ** 2
-        info["loadavg_start"] = open("/proc/loadavg").read().split()[:3]
-    except OSError:
-        pass
-    try:
-        info["git_commit"] = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
-                                            capture_output=True, text=True).stdout.strip()
-        info["git_dirty_src"] = bool(subprocess.run(["git", "status", "--porcelain", "src"], cwd=ROOT,
-                                                    capture_output=True, text=True).stdout.strip())
-    except OSError:
-        pass
-    return info
+    return benchlib.machine_info()
 
 
 def write_markdown(path, meta, summ, flat, results):

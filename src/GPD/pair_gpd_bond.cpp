@@ -170,7 +170,12 @@ void PairGPDBond::settings(int narg, char **arg)
       if (!(params.dt_safety > 0.0 && params.dt_safety <= 1.0))
         error->all(FLERR, "pair_style gpd/bond: safety factor must lie in (0, 1] (got {})", val);
     } else if (key == "simd") {
-      wide_vectors = utils::logical(FLERR, val, false, lmp) == 1;
+      if (val == "yes")
+        wide_vectors = true;
+      else if (val == "no")
+        wide_vectors = false;
+      else
+        error->all(FLERR, "pair_style gpd/bond: simd must be 'yes' or 'no', not '{}'", val);
     } else if (key == "law") {
       if (!gpd::parse_elastic_law(val, params.law))
         error->all(FLERR, "pair_style gpd/bond: unknown elastic law '{}'; use svk or neohookean", val);
@@ -543,32 +548,38 @@ template <> const gpd::BondLoops<3> &PairGPDBond::bond_loops<3>() const
   return loops3;
 }
 
-gpd::ActiveBonds PairGPDBond::rows() const
-{
-  gpd::ActiveBonds a;
-  a.slots = bonds ? bonds->slots() : 0;
-  a.count = row_count.data();
-  a.partner = row_partner.data();
-  a.g = row_g.data();
-  a.X = row_X.data();
-  a.k = row_k.data();
-  a.constants = row_constants.data();
-  return a;
-}
-
-// Particle i's row of active bonds with g_ij and k_ij (eqs. 3, 14) and its row constants.
-template <int D> void PairGPDBond::build_row(const gpd::BondTable &t, int i)
+gpd::ActiveBondRows PairGPDBond::writable_rows()
 {
   gpd::ActiveBondRows r;
-  r.slots = t.slots;
+  r.slots = bonds ? bonds->slots() : 0;
   r.count = row_count.data();
   r.partner = row_partner.data();
   r.g = row_g.data();
   r.X = row_X.data();
   r.k = row_k.data();
   r.constants = row_constants.data();
+  return r;
+}
+
+gpd::ActiveBonds PairGPDBond::rows() const
+{
+  gpd::ActiveBondRows r = const_cast<PairGPDBond *>(this)->writable_rows();
+  gpd::ActiveBonds a;
+  a.slots = r.slots;
+  a.count = r.count;
+  a.partner = r.partner;
+  a.g = r.g;
+  a.X = r.X;
+  a.k = r.k;
+  a.constants = r.constants;
+  return a;
+}
+
+// Particle i's row of active bonds with g_ij and k_ij (eqs. 3, 14) and its row constants.
+template <int D> void PairGPDBond::build_row(const gpd::BondTable &t, int i)
+{
   const int *type = atom->type;
-  gpd::build_row<D>(t, i, r, [&](int k, int j, double *g, double &kw) {
+  gpd::build_row<D>(t, i, writable_rows(), [&](int k, int j, double *g, double &kw) {
     const double r0 = t.ref_length(i, k);
     gpd::kernel_gradient_weighted<D>(solid->kernel(), measure[j], t.X(i, k), r0, g);
     kw = solid->hourglass_stiffness(type[i], type[j], measure[i], measure[j], r0);
@@ -778,12 +789,12 @@ template <int D> void PairGPDBond::compute_dim()
       if (eflag_atom) eatom[i] += particle_energy[i];
     }
   }
-  if (vflag_either) tally_virial<D>();
+  if (vflag_either) tally_virial<D>(!hourglass);
 }
 
 // pair virial sum over bonds of -(x_ij (x) f_ij) / 2 from each end (theory §2.8), f_ij the
 // whole force of the bond on i: stress, hourglass (eq. 12) and viscous (eq. 16) parts
-template <int D> void PairGPDBond::tally_virial()
+template <int D> void PairGPDBond::tally_virial(bool need_fcolumns)
 {
   using Vec = gpd::Vec<D>;
   const gpd::ActiveBonds a = rows();
@@ -795,8 +806,10 @@ template <int D> void PairGPDBond::tally_virial()
   particle_virial.assign((size_t) 6 * nlocal, 0.0);
   const int nall = nlocal + atom->nghost;
   constexpr int B = gpd::kColumnBlock<D>;
-  fcolumns.resize((size_t) B * nall);    // F as columns also without hourglass (its term is 0 then)
-  for (int i = 0; i < nall; i++) gpd::to_columns<D>(defgrad[i], &fcolumns[(size_t) B * i]);
+  if (need_fcolumns) {    // pass 2 made them when it had hourglass terms
+    fcolumns.resize((size_t) B * nall);
+    for (int i = 0; i < nall; i++) gpd::to_columns<D>(defgrad[i], &fcolumns[(size_t) B * i]);
+  }
   const int nthreads = threads();
   (void) nthreads;
 #if defined(_OPENMP)

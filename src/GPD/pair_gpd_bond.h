@@ -116,10 +116,11 @@ class PairGPDBond : public Pair {
   template <int D> void rebuild_cache();
   template <int D> void update_corrections();
   template <int D> void compute_dim();
-  template <int D> void tally_virial();
+  template <int D> void tally_virial(bool need_fcolumns);
   template <int D> void build_row(const gpd::BondTable &t, int i);
   void resize_rows(int nlocal, int D);
   gpd::ActiveBonds rows() const;
+  gpd::ActiveBondRows writable_rows();
   int threads() const;
   template <int D> const gpd::BondLoops<D> &bond_loops() const;
   gpd::BondLoops<2> loops2;    // the bond loops for this CPU (core/bond_loops.cpp)

@@ -129,6 +129,7 @@ def test_material_value_out_of_range(make_lmp, tmp_path, line, pattern):
     ("0.0015 thickness 1e308", r"thickness must lie between 1e-100 and 1e\+100 \(got 1e\+308\)"),
     ("1e-320", r"smoothing length h must lie between"),
     ("0.0015 hourglass 1e999", r"Floating point number 1e999 .*is out of range"),    # utils::numeric
+    ("0.0015 simd maybe", r"simd must be 'yes' or 'no', not 'maybe'"),
 ])
 def test_pair_setting_out_of_range(make_lmp, args, pattern):
     expect_error(make_lmp, base() + f"pair_style gpd/bond {args}\n", pattern)

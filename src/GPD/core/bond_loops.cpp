@@ -61,23 +61,29 @@ bool wide_vectors_available()
 #endif
 }
 
+// the loops of one pack type
+template <int D, class P> BondLoops<D> loops_of(const char *name)
+{
+  BondLoops<D> b;
+  b.deformation_sum = deformation_sum_p<D, P>;
+  b.hourglass = hourglass_p<D, P, false>;
+  b.hourglass_energy = hourglass_p<D, P, true>;
+  b.stress_force = stress_force_p<D, P>;
+  b.name = name;
+  return b;
+}
+
 template <> BondLoops<2> bond_loops<2>(bool)
 {
   // two lanes are SSE2, which every x86-64 has; elsewhere the compiler maps them
-  BondLoops<2> b;
-  b.deformation_sum = deformation_sum_p<2, HardwarePack2>;
-  b.hourglass = hourglass_p<2, HardwarePack2, false>;
-  b.hourglass_energy = hourglass_p<2, HardwarePack2, true>;
-  b.stress_force = stress_force_p<2, HardwarePack2>;
-  b.name = "2-lane";
-  return b;
+  return loops_of<2, HardwarePack2>("2-lane");
 }
 
 template <> BondLoops<3> bond_loops<3>(bool wide)
 {
-  BondLoops<3> b;
 #if defined(GPD_WIDE_DISPATCH)
   if (wide && wide_vectors_available()) {
+    BondLoops<3> b;
     b.deformation_sum = deformation_sum_avx2;
     b.hourglass = hourglass_avx2;
     b.hourglass_energy = hourglass_energy_avx2;
@@ -86,22 +92,10 @@ template <> BondLoops<3> bond_loops<3>(bool wide)
     return b;
   }
 #elif defined(__AVX2__)
-  if (wide) {
-    b.deformation_sum = deformation_sum_p<3, HardwarePack4>;
-    b.hourglass = hourglass_p<3, HardwarePack4, false>;
-    b.hourglass_energy = hourglass_p<3, HardwarePack4, true>;
-    b.stress_force = stress_force_p<3, HardwarePack4>;
-    b.name = "avx2";
-    return b;
-  }
+  if (wide) return loops_of<3, HardwarePack4>("avx2");
 #endif
   (void) wide;
-  b.deformation_sum = deformation_sum_p<3, ScalarPack<3>>;
-  b.hourglass = hourglass_p<3, ScalarPack<3>, false>;
-  b.hourglass_energy = hourglass_p<3, ScalarPack<3>, true>;
-  b.stress_force = stress_force_p<3, ScalarPack<3>>;
-  b.name = "scalar";
-  return b;
+  return loops_of<3, ScalarPack<3>>("scalar");
 }
 
 }    // namespace gpd
