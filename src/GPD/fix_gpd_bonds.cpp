@@ -28,7 +28,7 @@ using namespace FixConst;
 namespace {
 constexpr const char *STORE_ID = "GPD_BONDS";
 // restart layout version: refuse files of another layout with a message
-constexpr double RESTART_VERSION = 2.0;
+constexpr double RESTART_VERSION = 3.0;    // 3: + the released energy
 // state bit of the atoms the store has seen: set when the bonds are made and for atoms read
 // from a restart file; an atom without it appeared after the bonds were made (client flags
 // use bits 0..29)
@@ -83,8 +83,8 @@ FixGPDBonds *FixGPDBonds::instance(LAMMPS *lmp)
 
 int FixGPDBonds::setmask()
 {
-  // PRE_FORCE: deferred breaks leave the forces at the next force evaluation of a step
-  return POST_NEIGHBOR | MIN_POST_NEIGHBOR | PRE_FORCE;
+  // deferred breaks are applied by the pair at the next step's force evaluation
+  return POST_NEIGHBOR | MIN_POST_NEIGHBOR;
 }
 
 void FixGPDBonds::configure(double cut, const gpd::TypePairTable<int> &bonded_types)
@@ -100,6 +100,10 @@ void FixGPDBonds::init()
     error->all(FLERR, "Fix {}: no pair_style gpd/bond configured the bonds; use pair_style gpd/bond", style);
   // the occasional list is only used once, to create the bonds at the first run
   if (!bonds_created) neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL);
+  // breaks waiting in a restart file, or from the last step of the previous run
+  int mine = any_deferred ? 1 : 0, anywhere = 0;
+  MPI_Allreduce(&mine, &anywhere, 1, MPI_INT, MPI_MAX, world);
+  deferred_anywhere = anywhere > 0;
 }
 
 void FixGPDBonds::init_list(int, NeighList *ptr)
@@ -439,6 +443,7 @@ void FixGPDBonds::break_bond(int i, int k, gpd::BreakReason why, bool deferred)
       deferred_stamp = stamp;
     }
     if (deferred_atoms.empty() || deferred_atoms.back() != i) deferred_atoms.push_back(i);
+    deferred_uncommitted += 1.0;
   } else {
     bits[i][k] = (bits[i][k] & ~gpd::bond_bits::kIntact) | gpd::break_bits(why);
   }
@@ -448,8 +453,25 @@ void FixGPDBonds::break_bond(int i, int k, gpd::BreakReason why, bool deferred)
   if (atom->tag[i] < partner[i][k]) uncommitted[(int) why] += 1.0;
 }
 
+void FixGPDBonds::deferred_break_atoms(std::vector<int> &atoms) const
+{
+  atoms.clear();
+  if (!any_deferred) return;
+  if (deferred_stamp == stamp) {
+    atoms = deferred_atoms;
+    return;
+  }
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int k = 0; k < npartner[i]; k++)
+      if (bits[i][k] & gpd::bond_bits::kPending) {
+        atoms.push_back(i);
+        break;
+      }
+}
+
 void FixGPDBonds::apply_deferred_breaks()
 {
+  deferred_anywhere = false;
   if (!any_deferred) return;
   any_deferred = false;
   constexpr int mask = gpd::bond_bits::kPending | gpd::bond_bits::kIntact;
@@ -472,12 +494,21 @@ void FixGPDBonds::apply_deferred_breaks()
 
 void FixGPDBonds::commit_breaks()
 {
-  double total[3];
-  MPI_Allreduce(uncommitted, total, 3, MPI_DOUBLE, MPI_SUM, world);
+  double mine[4] = {uncommitted[0], uncommitted[1], uncommitted[2], deferred_uncommitted}, total[4];
+  MPI_Allreduce(mine, total, 4, MPI_DOUBLE, MPI_SUM, world);
   for (int r = 0; r < 3; r++) {
     nbroken[r] += total[r];
     uncommitted[r] = 0.0;
   }
+  if (total[3] > 0.0) deferred_anywhere = true;
+  deferred_uncommitted = 0.0;
+}
+
+double FixGPDBonds::released_energy() const
+{
+  double total = 0.0;
+  MPI_Allreduce(&released_local, &total, 1, MPI_DOUBLE, MPI_SUM, world);
+  return total;
 }
 
 /* ----------------------------------------------------------------------
@@ -583,11 +614,13 @@ void FixGPDBonds::resize_slots(int newmax)
    restart: the layout (slots, columns, flags) and the global counts; per atom its bonds
 ------------------------------------------------------------------------- */
 
+// called on every rank (the released energy is summed here; rank 0 keeps it on reading)
 void FixGPDBonds::write_restart(FILE *fp)
 {
+  const double released = released_energy();
   if (comm->me != 0) return;
-  std::vector<double> list = {RESTART_VERSION, bonds_created ? 1.0 : 0.0, (double) maxbond,
-                              prd0[0], prd0[1], prd0[2], nbroken[0], nbroken[1], nbroken[2]};
+  std::vector<double> list = {RESTART_VERSION, bonds_created ? 1.0 : 0.0, (double) maxbond, prd0[0],
+                              prd0[1], prd0[2], nbroken[0], nbroken[1], nbroken[2], released};
   auto put_name = [&](const std::string &s) {
     list.push_back((double) s.size());
     for (char ch : s) list.push_back((double) (unsigned char) ch);
@@ -620,6 +653,8 @@ void FixGPDBonds::restart(char *buf)
   const int slots = (int) list[m++];
   for (double &p : prd0) p = list[m++];
   for (double &n : nbroken) n = list[m++];
+  released_local = list[m++];
+  if (comm->me != 0) released_local = 0.0;
   auto get_name = [&]() {
     const int len = (int) list[m++];
     std::string s;

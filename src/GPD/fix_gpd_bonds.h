@@ -44,7 +44,6 @@ class FixGPDBonds : public Fix {
   void setup_post_neighbor() override;
   void post_neighbor() override;
   void min_setup(int) override {}
-  void pre_force(int) override { apply_deferred_breaks(); }
   void min_post_neighbor() override { post_neighbor(); }
 
   void write_restart(FILE *) override;
@@ -107,11 +106,20 @@ class FixGPDBonds : public Fix {
   // Breaks the side of bond k stored with local atom i (each end breaks its own side from the
   // same data). The bond is counted once, by the end with the lower atom ID, in pending counts
   // that commit_breaks() adds up over the ranks. A deferred break (damage at the end of a step)
-  // keeps the bond intact for the forces until apply_deferred_breaks() at the next step's
-  // force evaluation, so that the forces recomputed at the setup of a following run are those
-  // the step ended with (a split or restarted run continues exactly).
+  // keeps the bond intact for the forces until the pair applies it, with
+  // apply_deferred_breaks(), at the next step's force evaluation (not at a run's set-up), so
+  // that the forces recomputed at the setup of a following run are those the step ended with
+  // (a split or restarted run continues exactly).
   void break_bond(int i, int k, gpd::BreakReason why, bool deferred = false);
+  // true on every rank when some rank has deferred breaks to apply (set by commit_breaks()
+  // and init(), both collective; cleared by apply_deferred_breaks(), called on every rank)
+  bool breaks_waiting() const { return deferred_anywhere; }
+  void deferred_break_atoms(std::vector<int> &atoms) const;    // local atoms with deferred breaks
   void apply_deferred_breaks();
+  // elastic energy the broken bonds took out of the solid (the pair measures it where it
+  // applies deferred breaks; theory §3.6, eq. 24d): this rank's share, and the total (collective)
+  void add_released_energy(double e) { released_local += e; }
+  double released_energy() const;
   bool pending(int i, int k) const { return bits[i][k] & gpd::bond_bits::kPending; }
   void commit_breaks();    // collective
   double broken(gpd::BreakReason why) const { return nbroken[(int) why]; }
@@ -150,6 +158,9 @@ class FixGPDBonds : public Fix {
   double prd0[3];    // box lengths when the bonds were created (periodic images)
   double nbroken[3], uncommitted[3];    // global counts by gpd::BreakReason, this rank's uncommitted ones
   bool any_deferred;                    // this rank has deferred breaks to apply
+  bool deferred_anywhere = false;       // some rank has
+  double deferred_uncommitted = 0.0;    // deferred breaks of this rank since commit_breaks()
+  double released_local = 0.0;          // energy released by this rank's breaks (rank 0: + restart)
   std::vector<int> deferred_atoms;      // local atoms with deferred breaks, at deferred_stamp
   int deferred_stamp = -1;
   int stressless_mask = 0;

@@ -162,7 +162,7 @@ FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
   options.need_fracture_energy = softening;
 
   vector_flag = 1;
-  size_vector = 4;
+  size_vector = 5;
   global_freq = 1;
   extvector = 0;
   peratom_flag = 1;
@@ -696,6 +696,7 @@ double FixGPDDamage::compute_vector(int n)
     MPI_Allreduce(&cohesive_work_local, &total, 1, MPI_DOUBLE, MPI_SUM, world);
     return total;
   }
+  if (n == 4) return bonds ? bonds->released_energy() : 0.0;    // collective
   // bonds broken in tension, in shear, cut by flaws (the bond store counts them)
   return bonds ? bonds->broken((gpd::BreakReason) n) : 0.0;
 }

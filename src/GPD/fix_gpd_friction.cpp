@@ -34,8 +34,8 @@ using namespace FixConst;
 
 using gpd::kTouch;
 
-// the overlap recovery of crack faces, fragments and prescribed particles is not bounded
-// (theory eq. 25a bounds only body pairs)
+// the overlap recovery of a pair with a particle of prescribed motion, and of two never-bonded
+// particles (fragments, debris), is not bounded (theory eq. 25a bounds the others)
 constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 
 FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
@@ -125,7 +125,7 @@ FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
   }
 
   vector_flag = 1;
-  size_vector = 3;
+  size_vector = 4;
   global_freq = 1;
   extvector = 0;
   peratom_flag = 1;
@@ -332,6 +332,15 @@ void FixGPDFriction::post_force(int)
   // following run re-applies the same sum (setup())
   const int *mask = atom->mask;
   double *stored = bonds->atom_column(col_force);
+  // work of the contact forces over the step, the trapezoid of the last and this step's
+  // force over the displacement dt v^{n+1/2} of velocity Verlet (eq. 27b); the set-up is
+  // not a step
+  double dcontact = 0.0;
+  if (!update->setupflag)
+    for (int i = 0; i < nlocal; i++) {
+      if (mask[i] & prescribed_bit) continue;    // its motion is imposed: the force is not applied
+      for (int d = 0; d < dim; d++) dcontact += 0.5 * (stored[3 * (size_t) i + d] + fcontact[i][d]) * v[i][d] * dt;
+    }
   for (int i = 0; i < nlocal; i++)
     for (int d = 0; d < 3; d++) {
       if (d < dim && !(mask[i] & prescribed_bit)) f[i][d] += fcontact[i][d];
@@ -339,9 +348,10 @@ void FixGPDFriction::post_force(int)
     }
   forces_step = update->ntimestep;
 
-  double local[3] = {dwork, dstick, dslip}, total[3];
-  MPI_Allreduce(local, total, 3, MPI_DOUBLE, MPI_SUM, world);
+  double local[4] = {dwork, dstick, dslip, dcontact}, total[4];
+  MPI_Allreduce(local, total, 4, MPI_DOUBLE, MPI_SUM, world);
   work += total[0];
+  contact_work += total[3];
   nstick = total[1];
   nslip = total[2];
 }
@@ -484,7 +494,7 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
   const double reachsq = touch * touch * (1.0 + gpd::kLateralReach * gpd::kLateralReach);
 
   auto contact = [&](int i, int j, const Vec &n, const Vec &w, double overlap, double reach, double c_i = 1.0,
-                     double c_j = 1.0) {
+                     double c_j = 1.0, const Vec *particle_rate = nullptr) {
     // a particle of the prescribed group moves as imposed: it has infinite mass for the pair
     const bool fixed_i = (mask[i] & prescribed_bit) != 0, fixed_j = (mask[j] & prescribed_bit) != 0;
     if (fixed_i && fixed_j) return;
@@ -498,7 +508,11 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
     // against a particle of prescribed motion an overlap is always removed at the full rate:
     // the imposed motion does the work, and nothing may pass through a platen
     const double bound = fixed_i || fixed_j ? kUnbounded : reach;
-    const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, overlap), bound);
+    // for a face pair, the mass with which the force moves the two particles themselves
+    const double mplain =
+        particle_rate ? gpd::shared_contact_mass(mass_of[i], mass_of[j], fixed_i, fixed_j, ncontact[i], ncontact[j])
+                      : mred;
+    const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, overlap), bound, particle_rate, mplain);
     if (c.mode == gpd::ContactMode::Open) return;
     // summed per particle, added to f after all contacts (a prescribed particle's is only
     // reported: its motion is imposed)
@@ -550,14 +564,14 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
           // the response of the jump to the pair force (eq. 30c): each side's weight in Fbar
           const double wi = solid.fragment[i] ? 0.0 : solid.fragment[j] ? 1.0 : 0.5, wj = 1.0 - wi;
           const Vec si = Eigen::Map<const Vec>(fdot[i] + 9), sj = Eigen::Map<const Vec>(fdot[j] + 9);
-          contact(i, j, g.n, g.rate, -g.gap, kUnbounded, 1.0 - wi * si.dot(X), 1.0 + wj * sj.dot(X));
+          contact(i, j, g.n, g.rate, -g.gap, r0, 1.0 - wi * si.dot(X), 1.0 + wj * sj.dot(X), &w);
         }
         continue;
       }
       const double rsq = xij.squaredNorm();
       if (gpd::crack_faces_touch(rsq, r0 * r0)) {
         const double r = std::sqrt(rsq);
-        contact(i, j, Vec(xij / r), w, r0 - r, kUnbounded);
+        contact(i, j, Vec(xij / r), w, r0 - r, r0);
       }
     }
     // separate bodies from the neighbor list, in the order of the partners' IDs: the sum of a
@@ -611,6 +625,7 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
 double FixGPDFriction::compute_vector(int n)
 {
   if (n == 0) return work;
+  if (n == 3) return contact_work;
   return n == 1 ? nstick : nslip;
 }
 
@@ -629,10 +644,10 @@ void FixGPDFriction::unpack_forward_comm(int n, int first, double *buf)
 void FixGPDFriction::write_restart(FILE *fp)
 {
   if (comm->me == 0) {
-    double list[4] = {work, nstick, nslip, (double) forces_step};
-    int size = 4 * sizeof(double);
+    double list[5] = {work, nstick, nslip, (double) forces_step, contact_work};
+    int size = 5 * sizeof(double);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 4, fp);
+    fwrite(list, sizeof(double), 5, fp);
   }
 }
 
@@ -643,6 +658,7 @@ void FixGPDFriction::restart(char *buf)
   nstick = list[1];
   nslip = list[2];
   forces_step = (bigint) list[3];
+  contact_work = list[4];
 }
 
 double FixGPDFriction::memory_usage()

@@ -79,6 +79,7 @@ class FixGPDFriction : public Fix {
   bool idle;        // the fallback while another gpd/friction fix handles the faces
 
   double work;          // frictional work dissipated (all steps)
+  double contact_work = 0.0;    // work of the contact forces on the particles (all steps, eq. 27b)
   double nstick, nslip; // contacts sticking / slipping at the last step (each pair once)
 
   void grow();

@@ -68,13 +68,13 @@ constexpr long long MAX_MATERIAL_FILE_BYTES = 16LL << 20;
 PairGPDBond::PairGPDBond(LAMMPS *lmp) :
     Pair(lmp), bonds(nullptr), col_correction(-1), col_stiffness(-1), stale_mask(0), fragment_mask(0),
     dt_stable(0.0), state_ready(false), bonds_made(false), masses_checked(false), restart_h(0.0), nmax(0),
-    defgrad(nullptr), astress(nullptr), fragment(nullptr), measure(nullptr), cache_stamp(-1), cache_nlocal(-1)
+    defgrad(nullptr), astress(nullptr), fragment(nullptr), losing(nullptr), measure(nullptr), cache_stamp(-1), cache_nlocal(-1)
 {
   single_enable = 0;
   restartinfo = 1;
   manybody_flag = 1;
   no_virial_fdotr_compute = 1;
-  comm_forward = 10;    // F (up to 9 values) + fragment flag
+  comm_forward = 11;    // F (up to 9 values) + fragment flag + losing flag
 }
 
 PairGPDBond::~PairGPDBond()
@@ -86,6 +86,7 @@ PairGPDBond::~PairGPDBond()
   memory->destroy(defgrad);
   memory->destroy(astress);
   memory->destroy(fragment);
+  memory->destroy(losing);
   memory->destroy(measure);
 }
 
@@ -508,10 +509,12 @@ void PairGPDBond::grow_work_arrays()
   memory->destroy(defgrad);
   memory->destroy(astress);
   memory->destroy(fragment);
+  memory->destroy(losing);
   memory->destroy(measure);
   memory->create(defgrad, nmax, 9, "pair:gpd_defgrad");
   memory->create(astress, nmax, 9, "pair:gpd_astress");
   memory->create(fragment, nmax, "pair:gpd_fragment");
+  memory->create(losing, nmax, "pair:gpd_losing");
   memory->create(measure, nmax, "pair:gpd_measure");
   cache_stamp = -1;
 }
@@ -640,6 +643,74 @@ template <int D> void PairGPDBond::update_corrections()
   }
 }
 
+// Energy released by breaks (theory §3.6, eq. 24d): before the deferred breaks are applied,
+// F of every local particle from its bonds as they are (the same rows, so pass 1 reuses F
+// for the particles that keep their bonds), and the energy of the particles it changes: those
+// losing bonds and those with a bond to one (their hourglass terms see its F). Collective.
+template <int D> void PairGPDBond::energy_before_breaks()
+{
+  using Mat = gpd::Mat<D>;
+  const gpd::ActiveBonds a = rows();
+  const double *x = atom->x[0];
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const double *lcorr = bonds->atom_column(col_correction);
+  const double *stiffness = bonds->atom_column(col_stiffness);
+  const int nthreads = threads();
+  (void) nthreads;
+  bonds->deferred_break_atoms(break_atoms);
+  for (int i = 0; i < nall; i++) losing[i] = 0;
+  for (const int i : break_atoms) losing[i] = 1;
+#if defined(_OPENMP)
+#pragma omp parallel for num_threads(nthreads) schedule(static)
+#endif
+  for (int i = 0; i < nlocal; i++) {
+    fragment[i] = !solid->has_material(type[i]) || bonds->flag(i, fragment_mask);
+    if (fragment[i]) {
+      gpd::store_block<D>(Mat::Identity(), defgrad[i]);
+      continue;
+    }
+    double G[D * D];
+    bond_loops<D>().deformation_sum(a, x, i, G);
+    const Mat F = gpd::deformation_gradient<D>(gpd::load_block<D>(G), gpd::load_correction<D>(lcorr + 9 * (size_t) i));
+    gpd::store_block<D>(F, defgrad[i]);
+  }
+  comm_fields.clear();
+  comm_fields.add(defgrad[0], 9, D * D);
+  comm_fields.add(fragment, 1, 1);
+  comm_fields.add(losing, 1, 1);
+  comm->forward_comm(this, comm_fields.width());
+  const bool hourglass = params.c_hourglass > 0.0;
+  constexpr int B = gpd::kColumnBlock<D>;
+  if (hourglass) {
+    fcolumns.resize((size_t) B * nall);
+    for (int i = 0; i < nall; i++) gpd::to_columns<D>(defgrad[i], &fcolumns[(size_t) B * i]);
+  }
+  release_set.clear();
+  energy_before.clear();
+  in_release.assign(nlocal, 0);
+  for (int i = 0; i < nlocal; i++) {
+    bool changes = losing[i];
+    for (int m = 0; m < a.count[i] && !changes; m++) changes = losing[a.partner[a.row(i) + m]];
+    if (!changes) continue;
+    double e = 0.0;
+    if (!fragment[i]) {    // as pass 2 of compute_dim() evaluates it
+      Mat P;
+      double w = 0.0;
+      solid->piola<D>(gpd::load_block<D>(defgrad[i]), type[i], stiffness[i], P, w);
+      e = solid->thickness_factor() * measure[i] * w;
+      if (hourglass) {
+        double Q[D * D], fh[D];
+        e += bond_loops<D>().hourglass_energy(a, x, fcolumns.data(), fragment, i, Q, fh);
+      }
+    }
+    release_set.push_back(i);
+    energy_before.push_back(e);
+    in_release[i] = 1;
+  }
+}
+
 /* ---------------------------------------------------------------------- */
 
 void PairGPDBond::compute(int eflag, int vflag)
@@ -662,6 +733,15 @@ template <int D> void PairGPDBond::compute_dim()
   grow_work_arrays();
   if (cache_stamp != bonds->topology_stamp() || cache_nlocal != atom->nlocal) rebuild_cache<D>();
   update_corrections<D>();
+  // Bonds broken at the end of the last step leave the solid here, at a step's force
+  // evaluation and not at a run's set-up (exact continuation); the elastic energy they take
+  // out is measured at the same positions first (theory §3.6, eq. 24d).
+  const bool releasing = !update->setupflag && bonds->breaks_waiting();
+  if (releasing) {
+    energy_before_breaks<D>();
+    bonds->apply_deferred_breaks();
+    update_corrections<D>();
+  }
 
   const gpd::ActiveBonds a = rows();
   const double *x = atom->x[0];
@@ -674,7 +754,7 @@ template <int D> void PairGPDBond::compute_dim()
   const int nthreads = threads();
   (void) nthreads;
   const bool hourglass = params.c_hourglass > 0.0;    // no hourglass pass without it
-  if (eflag_either) particle_energy.assign(nlocal, 0.0);
+  if (eflag_either || releasing) particle_energy.assign(nlocal, 0.0);
 
   // pass 1: deformation gradient, eq. (6); fragments and non-GPD particles carry F = I.
   // Loud failure (doc/pair_gpd_bond.rst, "Stability checks"): a GPD particle that moved more
@@ -701,12 +781,17 @@ template <int D> void PairGPDBond::compute_dim()
       gpd::store_block<D>(Mat::Identity(), defgrad[i]);
       continue;
     }
-    double G[D * D];
-    bond_loops<D>().deformation_sum(a, x, i, G);
-    const Mat F = gpd::deformation_gradient<D>(gpd::load_block<D>(G), gpd::load_correction<D>(lcorr + 9 * (size_t) i));
+    Mat F;
+    if (releasing && !losing[i]) {    // its bonds are those F was computed from before the breaks
+      F = gpd::load_block<D>(defgrad[i]);
+    } else {
+      double G[D * D];
+      bond_loops<D>().deformation_sum(a, x, i, G);
+      F = gpd::deformation_gradient<D>(gpd::load_block<D>(G), gpd::load_correction<D>(lcorr + 9 * (size_t) i));
+      gpd::store_block<D>(F, defgrad[i]);
+    }
     const double J = F.determinant();
     if (!F.allFinite() || !(J < HUGE_VAL) || (!(J > 0.0) && stiffness[i] == 1.0)) first_bad = std::min(first_bad, i);
-    gpd::store_block<D>(F, defgrad[i]);
   }
   if (first_bad < nlocal) {
     const Mat F = gpd::load_block<D>(defgrad[first_bad]);
@@ -742,15 +827,16 @@ template <int D> void PairGPDBond::compute_dim()
     solid->piola<D>(Fi, type[i], stiffness[i], P, w);
     const double Vi = solid->thickness_factor() * measure[i];
     double e_hg = 0.0;
+    const bool energy_i = energy || (releasing && in_release[i]);
     if (hourglass) {
       double Q[D * D], fh[D];
-      e_hg = energy ? loops.hourglass_energy(a, x, fcolumns.data(), fragment, i, Q, fh)
-                    : loops.hourglass(a, x, fcolumns.data(), fragment, i, Q, fh);
+      e_hg = energy_i ? loops.hourglass_energy(a, x, fcolumns.data(), fragment, i, Q, fh)
+                      : loops.hourglass(a, x, fcolumns.data(), fragment, i, Q, fh);
       for (int d = 0; d < D; d++) f[i][d] += fh[d];
       P -= gpd::load_block<D>(Q) / (2.0 * Vi);
     }
     gpd::store_block<D>(P * gpd::load_correction<D>(lcorr + 9 * (size_t) i), astress[i]);
-    if (energy) particle_energy[i] = Vi * w + e_hg;
+    if (energy_i) particle_energy[i] = Vi * w + e_hg;
   }
   comm_fields.clear();
   comm_fields.add(astress[0], 9, D * D);
@@ -783,6 +869,11 @@ template <int D> void PairGPDBond::compute_dim()
 
   // energy and virial: per particle, then summed in particle order (the same on any
   // number of threads)
+  if (releasing) {
+    double released = 0.0;
+    for (size_t n = 0; n < release_set.size(); n++) released += energy_before[n] - particle_energy[release_set[n]];
+    bonds->add_released_energy(released);
+  }
   if (energy) {
     for (int i = 0; i < nlocal; i++) {
       if (eflag_global) eng_vdwl += particle_energy[i];
@@ -1038,10 +1129,11 @@ void PairGPDBond::read_restart(FILE *fp)
 
 double PairGPDBond::memory_usage()
 {
-  double bytes = (double) nmax * ((9 + 9 + 1) * sizeof(double) + sizeof(int));
+  double bytes = (double) nmax * ((9 + 9 + 1) * sizeof(double) + 2 * sizeof(int));
   bytes += (double) (row_count.capacity() + row_partner.capacity()) * sizeof(int);
   bytes += (double) (row_g.capacity() + row_X.capacity() + row_k.capacity() + row_constants.capacity()) * sizeof(double);
-  bytes += (double) (particle_energy.capacity() + particle_virial.capacity()) * sizeof(double);
+  bytes += (double) (particle_energy.capacity() + particle_virial.capacity() + energy_before.capacity()) * sizeof(double);
+  bytes += (double) (break_atoms.capacity() + release_set.capacity()) * sizeof(int) + (double) in_release.capacity();
   bytes += (double) (fcolumns.capacity() + acolumns.capacity()) * sizeof(double);
   return bytes;
 }

@@ -97,6 +97,7 @@ class PairGPDBond : public Pair {
   double **defgrad;    // F_i, D x D row-major in rows of 9
   double **astress;    // A_i = (P_i + P_hg,i) L_i, D x D row-major in rows of 9
   int *fragment;       // 1 for free fragments and particles without material
+  int *losing;         // 1 for atoms whose deferred breaks are applied at this step
   double *measure;     // kernel measure of each particle
   GPDCommFields comm_fields;
 
@@ -110,12 +111,18 @@ class PairGPDBond : public Pair {
   std::vector<double> row_constants;    // s_i, b_i, S_i
   std::vector<double> particle_energy, particle_virial;    // per local particle, summed in order
   std::vector<double> fcolumns, acolumns;    // F_i and A_i of local and ghost atoms as columns
+  // released energy (theory §3.6, eq. 24d): the local particles whose energy the applied breaks change,
+  // their energy before the breaks, and whether a particle is one of them
+  std::vector<int> break_atoms, release_set;
+  std::vector<double> energy_before;
+  std::vector<char> in_release;
 
   void allocate();
   void grow_work_arrays();
   template <int D> void rebuild_cache();
   template <int D> void update_corrections();
   template <int D> void compute_dim();
+  template <int D> void energy_before_breaks();
   template <int D> void tally_virial(bool need_fcolumns);
   template <int D> void build_row(const gpd::BondTable &t, int i);
   void resize_rows(int nlocal, int D);

@@ -4,14 +4,18 @@ Scene (plane strain, dx = 1 mm, h = 1.5 dx): a disc of radius 5 mm (type 1) fall
 plate 30 x 6 mm (type 2, not bonded to the disc) at 50, 500 and 2000 m/s, with fix
 gpd/damage (granite, brittle) on both and fix gpd/friction mu_k 0.5 on the crack faces and
 between the two bodies (surface normals).  Time step dtf x 0.3 x 1.5 dx / 6000 m/s, below
-the stable step for dtf < 0.94.
+the stable step for dtf < 0.94.  Thermo output at every step.
 
-Expectations (DESIGN: contacts are ideal plastic, they only dissipate): the energy
-pe + ke + frictional work never rises by more than 1 % of the initial kinetic energy over
-any 10 steps (bonds that break and cracks that open can only lower it), and the total
-momentum is unchanged (every contact force acts on both particles).  Before the overlap
-term became a velocity target (theory eq. 25), the 50 m/s impact gained 17-29 % of its
-kinetic energy within 10 steps and threw particles off at 150-300 m/s.
+Expectations (DESIGN: contacts are ideal plastic, they only dissipate):
+- the work of the contact forces on the particles (fix gpd/friction output 4, eq. 27b)
+  never rises by more than 1 % of the initial kinetic energy over any 10 steps;
+- the energy account pe + ke - W_contact + E_released (fix gpd/damage output 5, eq. 24d)
+  never rises by more than 1 % of it over any 10 steps;
+- the total momentum is unchanged (every contact force acts on both particles).
+Before the crack-face interface was bounded by the particles' own approach (eq. 30d), face
+pairs did +19 J of work on a 268 J impact at dtf 0.68 (15 J within 10 steps after a burst of
+breaks); before the overlap term became a velocity target (eq. 25), the 50 m/s impact gained
+17-29 % of its kinetic energy within 10 steps.
 """
 
 import re
@@ -47,13 +51,11 @@ fix dmg all gpd/damage
 fix fric all gpd/friction mu_k 0.5 bodies 1 2
 variable dt equal ${dtf}*0.3*1.5*v_dx/6000
 timestep ${dt}
-variable E equal pe+ke+f_fric[1]
+variable E equal pe+ke-f_fric[4]+f_dmg[5]
 variable py equal mass(all)*vcm(all,y)
-variable vmax atom sqrt(vx*vx+vy*vy)
-compute vm all reduce max v_vmax
-thermo_style custom step pe ke f_fric[1] v_E v_py c_vm f_dmg[1] f_dmg[2]
+thermo_style custom step pe ke f_fric[4] v_E v_py f_dmg[5] f_dmg[1] f_dmg[2]
 thermo_modify format float %.17g
-thermo 10
+thermo 1
 run ${steps}
 """
 
@@ -64,9 +66,10 @@ def energy_rows(log):
 
 
 @pytest.mark.parametrize("v,dtf", [
-    (50, 0.51), (50, 0.85),
-    pytest.param(50, 0.68, marks=pytest.mark.xfail(
-        strict=True, reason="known miss: 2.6 % rise over 10 steps during the main fracture (step 460)")),
+    (50, 0.51), (50, 0.68), (50, 0.85),
+    pytest.param(50, 0.8, marks=pytest.mark.xfail(
+        strict=True, reason="known miss: a burst of breaks raises pe by 40 J at step 1171 (corrected SPH "
+                            "on a lopsided support), which becomes kinetic energy: the account rises 1.9 %")),
     (500, 0.85), (2000, 0.85)])
 def test_impact_adds_no_energy(tmp_path, v, dtf):
     (tmp_path / "in.impact").write_text(gpdtest.plugin_header() + INPUT.replace("@ROCK@", str(gpdtest.ROCK_FILE)))
@@ -74,12 +77,18 @@ def test_impact_adds_no_energy(tmp_path, v, dtf):
                           variables={"v": v, "dtf": dtf, "steps": int(1800 * 0.85 / dtf)})
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-2000:]
     d = energy_rows(gpdtest.log_text(tmp_path / "log.lammps"))
-    ke0, energy, py = d[0, 2], d[:, 4], d[:, 5]
-    rise = np.max(np.diff(energy)) / ke0
+    ke0, contact_work, energy, py = d[0, 2], d[:, 3], d[:, 4], d[:, 5]
+
+    def largest_rise(y):
+        return np.max(y[10:] - y[:-10]) / ke0
+
     breaks = d[-1, 7] + d[-1, 8]
-    print(f"v {v} m/s, dtf {dtf}: largest rise over 10 steps {100 * rise:.3f} % of ke0; "
-          f"energy at the end {energy[-1] / ke0:.3f} ke0; {breaks:.0f} bonds broken; "
-          f"momentum change {np.max(np.abs(py - py[0])) / abs(py[0]):.1e}")
+    print(f"v {v} m/s, dtf {dtf}: over any 10 steps the contact work rises at most "
+          f"{100 * largest_rise(contact_work):.3f} % of ke0, the account {100 * largest_rise(energy):.3f} %; "
+          f"contact work {contact_work[-1] / ke0:.3f} ke0, released {d[-1, 6] / ke0:.3f} ke0; {breaks:.0f} bonds "
+          f"broken; momentum change {np.max(np.abs(py - py[0])) / abs(py[0]):.1e}")
     assert breaks > 100                      # the disc fractures: the test is about cracks too
     assert np.max(np.abs(py - py[0])) <= 1e-12 * abs(py[0])
-    assert rise <= 0.01
+    assert contact_work[-1] < 0.0            # contacts take energy out
+    assert largest_rise(contact_work) <= 0.01
+    assert largest_rise(energy) <= 0.01
