@@ -34,8 +34,8 @@ using namespace FixConst;
 
 using gpd::kTouch;
 
-// the overlap recovery of a pair with a particle of prescribed motion, and of two never-bonded
-// particles (fragments, debris), is not bounded (theory eq. 25a bounds the others)
+// the overlap recovery of crack faces, fragments and prescribed particles is not bounded
+// (theory eq. 25a bounds only body pairs)
 constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 
 FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
@@ -494,7 +494,7 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
   const double reachsq = touch * touch * (1.0 + gpd::kLateralReach * gpd::kLateralReach);
 
   auto contact = [&](int i, int j, const Vec &n, const Vec &w, double overlap, double reach, double c_i = 1.0,
-                     double c_j = 1.0, const Vec *particle_rate = nullptr) {
+                     double c_j = 1.0) {
     // a particle of the prescribed group moves as imposed: it has infinite mass for the pair
     const bool fixed_i = (mask[i] & prescribed_bit) != 0, fixed_j = (mask[j] & prescribed_bit) != 0;
     if (fixed_i && fixed_j) return;
@@ -508,11 +508,7 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
     // against a particle of prescribed motion an overlap is always removed at the full rate:
     // the imposed motion does the work, and nothing may pass through a platen
     const double bound = fixed_i || fixed_j ? kUnbounded : reach;
-    // for a face pair, the mass with which the force moves the two particles themselves
-    const double mplain =
-        particle_rate ? gpd::shared_contact_mass(mass_of[i], mass_of[j], fixed_i, fixed_j, ncontact[i], ncontact[j])
-                      : mred;
-    const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, overlap), bound, particle_rate, mplain);
+    const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, overlap), bound);
     if (c.mode == gpd::ContactMode::Open) return;
     // summed per particle, added to f after all contacts (a prescribed particle's is only
     // reported: its motion is imposed)
@@ -564,14 +560,14 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
           // the response of the jump to the pair force (eq. 30c): each side's weight in Fbar
           const double wi = solid.fragment[i] ? 0.0 : solid.fragment[j] ? 1.0 : 0.5, wj = 1.0 - wi;
           const Vec si = Eigen::Map<const Vec>(fdot[i] + 9), sj = Eigen::Map<const Vec>(fdot[j] + 9);
-          contact(i, j, g.n, g.rate, -g.gap, r0, 1.0 - wi * si.dot(X), 1.0 + wj * sj.dot(X), &w);
+          contact(i, j, g.n, g.rate, -g.gap, kUnbounded, 1.0 - wi * si.dot(X), 1.0 + wj * sj.dot(X));
         }
         continue;
       }
       const double rsq = xij.squaredNorm();
       if (gpd::crack_faces_touch(rsq, r0 * r0)) {
         const double r = std::sqrt(rsq);
-        contact(i, j, Vec(xij / r), w, r0 - r, r0);
+        contact(i, j, Vec(xij / r), w, r0 - r, kUnbounded);
       }
     }
     // separate bodies from the neighbor list, in the order of the partners' IDs: the sum of a

@@ -10,7 +10,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <limits>
 #include <random>
 #include <vector>
 
@@ -236,35 +235,4 @@ TEST(FaceContact, JumpResponseToAPairForce)
     EXPECT_GT(cj, 1.0);
     std::printf("[ FACE ] X_ij (%g, %g): c_i %.3f, c_j %.3f\n", Xij[0], Xij[1], ci, cj);
   }
-}
-
-// eq. 30d: the interface stops the faces' approach (jump rate), but never pushes apart two
-// particles that already separate faster than the recovery target; where the particles
-// approach faster than the jump closes, the jump decides.
-TEST(FaceContact, NeverPushesApartParticlesThatSeparate)
-{
-  gpd::FrictionLaw law;
-  law.mu_s = law.mu_k = 0.5;
-  law.overlap_rate = 0.1;
-  const double dt = 1e-3, m_face = 0.7, m_particles = 1.0, inf = std::numeric_limits<double>::infinity();
-  const Vec<2> n(0.0, 1.0);
-  const Vec<2> closing_jump(0.2, -1.0);
-  // particles separating along n while the jump closes: a jump-only contact would push them
-  const Vec<2> separating(0.2, 0.5);
-  const auto jump_only = gpd::ideal_plastic_contact<2>(law, m_face, dt, n, closing_jump, 0.0, inf);
-  EXPECT_NEAR(jump_only.normal, m_face * 1.0 / dt, 1e-9);
-  const auto bounded = gpd::ideal_plastic_contact<2>(law, m_face, dt, n, closing_jump, 0.0, inf, &separating, m_particles);
-  EXPECT_EQ(bounded.mode, gpd::ContactMode::Open);
-  EXPECT_EQ(bounded.normal, 0.0);
-  // particles approaching faster than the jump closes: the jump's force, unchanged
-  const Vec<2> approaching(0.2, -3.0);
-  const auto faster = gpd::ideal_plastic_contact<2>(law, m_face, dt, n, closing_jump, 0.0, inf, &approaching, m_particles);
-  EXPECT_DOUBLE_EQ(faster.normal, jump_only.normal);
-  // in between, the force that brings the particles' normal velocity to the target: after it
-  // they separate no faster than the overlap recovery (work on the pair <= F_n * target)
-  const double overlap = 1e-6, target = law.overlap_rate * overlap / dt;
-  const Vec<2> slow(0.0, -0.2);
-  const auto c = gpd::ideal_plastic_contact<2>(law, m_face, dt, n, closing_jump, overlap, inf, &slow, m_particles);
-  EXPECT_NEAR(c.normal, m_particles * (target + 0.2) / dt, 1e-9 * c.normal);
-  EXPECT_LE(slow.dot(n) + dt * c.normal / m_particles, target * (1.0 + 1e-12));
 }

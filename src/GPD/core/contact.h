@@ -49,16 +49,11 @@ constexpr double kFreeOverlap = 0.01;
 
 // n: unit normal from i to j; w: predicted relative velocity v_j - v_i; overlap >= 0 is how
 // far the pair is inside its contact distance (0 for a pair just touching); reach: the
-// contact distance (for the bound of eq. 25a; infinite: no bound). For a crack-face pair w
-// is the jump rate of eq. 30b and particle_rate the predicted relative velocity of the two
-// particles: the normal force is then at most the one that brings the particles' own normal
-// velocity to the target, so the interface never pushes apart two particles that already
-// separate (eq. 30d).
+// contact distance (for the bound of eq. 25a; infinite: no bound).
 template <int D>
 inline ContactForce<D> ideal_plastic_contact(const FrictionLaw &law, double m_red, double dt, const Vec<D> &n,
                                              const Vec<D> &w, double overlap,
-                                             double reach = std::numeric_limits<double>::infinity(),
-                                             const Vec<D> *particle_rate = nullptr, double particle_mass = 0.0)
+                                             double reach = std::numeric_limits<double>::infinity())
 {
   ContactForce<D> c;
   const double wn = w.dot(n);
@@ -74,11 +69,7 @@ inline ContactForce<D> ideal_plastic_contact(const FrictionLaw &law, double m_re
     const double free = std::min(overlap, kFreeOverlap * reach);
     target = std::min(law.overlap_rate * overlap / dt, std::max(w.norm(), law.overlap_rate * free / dt));
   }
-  double fn = wn < target ? m_red * (target - wn) / dt : 0.0;    // compressive normal force
-  if (particle_rate) {
-    const double pn = particle_rate->dot(n);
-    fn = std::min(fn, pn < target ? particle_mass * (target - pn) / dt : 0.0);
-  }
+  const double fn = wn < target ? m_red * (target - wn) / dt : 0.0;    // compressive normal force
   if (!(fn > 0.0)) return c;    // separating and not overlapping: no force, no friction
   c.normal = fn;
   c.on_j = fn * n;    // pushes j away from i along n
