@@ -317,6 +317,7 @@ void FixGPDFriction::post_force(int)
   }
 
   double dwork = 0.0, dstick = 0.0, dslip = 0.0;
+  work_pairs.clear();
   for (int pass = 0; pass < 2; pass++) {
     if (dim == 2)
       apply<2>(pass, dwork, dstick, dslip);
@@ -338,6 +339,24 @@ void FixGPDFriction::post_force(int)
       stored[3 * (size_t) i + d] = fcontact[i][d];
     }
   forces_step = update->ntimestep;
+  // frictional work (eq. 27a): each pair's tangential force on the relative velocity at the
+  // step's time, v^{n+1} = (v^{n+1/2} + v^{n+3/2}) / 2, v^{n+3/2} = vf + dt f_contact / m with
+  // all contacts (a prescribed particle's velocity is imposed: vf)
+  if (!work_pairs.empty() || comm->nprocs > 1) {
+    for (int i = 0; i < nlocal; i++) {
+      const bool fixed = (mask[i] & prescribed_bit) != 0;
+      for (int d = 0; d < dim; d++)
+        vf[i][d] = 0.5 * (v[i][d] + vf[i][d] + (fixed ? 0.0 : dt * fcontact[i][d] / mass_of[i]));
+    }
+    comm_fields.clear();
+    comm_fields.add(vf[0], 3, 3);
+    comm->forward_comm(this, comm_fields.width());
+    for (const WorkPair &p : work_pairs) {
+      gpd::Vec<3> ft(p.ft[0], p.ft[1], p.ft[2]), w1 = gpd::Vec<3>::Zero();
+      for (int d = 0; d < dim; d++) w1[d] = vf[p.j][d] - vf[p.i][d];
+      dwork += gpd::frictional_work<3>(ft, w1, dt);
+    }
+  }
 
   double local[3] = {dwork, dstick, dslip}, total[3];
   MPI_Allreduce(local, total, 3, MPI_DOUBLE, MPI_SUM, world);
@@ -508,7 +527,11 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
         dstick += 1.0;
       else
         dslip += 1.0;
-      dwork += gpd::frictional_work<D>(c, w, n, mred, dt);
+      // the work is taken once the step's motion is known (post_force)
+      const Vec ft = gpd::tangential_force<D>(c, n);
+      WorkPair wp{i, j, {0.0, 0.0, 0.0}};
+      for (int d = 0; d < D; d++) wp.ft[d] = ft[d];
+      work_pairs.push_back(wp);
     }
   };
 

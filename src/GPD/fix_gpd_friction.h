@@ -78,6 +78,11 @@ class FixGPDFriction : public Fix {
   bool fallback;    // the frictionless contact fix gpd/damage adds (the bond store says so)
   bool idle;        // the fallback while another gpd/friction fix handles the faces
 
+  struct WorkPair {
+    int i, j;        // local i, local or ghost j, counted once (tag i < tag j)
+    double ft[3];    // tangential contact force on j
+  };
+  std::vector<WorkPair> work_pairs;    // this step's contacts, for the frictional work
   double work;          // frictional work dissipated (all steps)
   double nstick, nslip; // contacts sticking / slipping at the last step (each pair once)
 

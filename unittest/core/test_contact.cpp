@@ -268,7 +268,7 @@ TEST(ContactPair, CrackFacesTouchWithinTheBand)
   EXPECT_FALSE(gpd::crack_faces_touch(0.0, 1.0));        // coincident: no normal
 }
 
-TEST(ContactPair, FrictionalWorkOfASlippingPairIsMuKTimesNormalForceTimesSlide)
+TEST(ContactPair, FrictionalWorkIsTheTangentialForceOnTheRelativeMotion)
 {
   gpd::FrictionLaw law;
   law.mu_s = 0.5;
@@ -278,13 +278,14 @@ TEST(ContactPair, FrictionalWorkOfASlippingPairIsMuKTimesNormalForceTimesSlide)
   const gpd::Vec<2> w(4.0, -0.5);    // approaching and sliding fast: slips
   const auto c = gpd::ideal_plastic_contact<2>(law, m, dt, n, w, 0.0);
   ASSERT_EQ(c.mode, gpd::ContactMode::Slip);
-  // the tangential velocity left after the step: 4 - dt F_t / m; work = F_t * slide * dt
-  const double ft = 0.3 * c.normal;
-  const double slide = 4.0 - dt * ft / m;
-  EXPECT_NEAR(gpd::frictional_work<2>(c, w, n, m, dt), ft * slide * dt, 1e-12 * ft * slide * dt);
-  // a sticking pair stops within the step: no sliding left, no work
-  const gpd::Vec<2> slow(1e-4, -0.5);
-  const auto s = gpd::ideal_plastic_contact<2>(law, m, dt, n, slow, 0.0);
-  ASSERT_EQ(s.mode, gpd::ContactMode::Stick);
-  EXPECT_NEAR(gpd::frictional_work<2>(s, slow, n, m, dt), 0.0, 1e-18);
+  const gpd::Vec<2> ft = gpd::tangential_force<2>(c, n);
+  EXPECT_NEAR(ft.dot(n), 0.0, 1e-12 * c.normal);
+  EXPECT_NEAR(ft.norm(), 0.3 * c.normal, 1e-12 * c.normal);
+  EXPECT_LT(ft[0], 0.0);    // against the sliding
+  // the work is mu_k F_n times the relative tangential motion of the step, whatever the
+  // normal part of that motion: here the pair moves on at 3.9 m/s along the face
+  const gpd::Vec<2> w1(3.9, 0.2);
+  EXPECT_NEAR(gpd::frictional_work<2>(ft, w1, dt), 0.3 * c.normal * 3.9 * dt, 1e-12 * c.normal * dt);
+  // a pair that has stopped does no work
+  EXPECT_EQ(gpd::frictional_work<2>(ft, gpd::Vec<2>(0.0, 0.7), dt), 0.0);
 }

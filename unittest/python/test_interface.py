@@ -5,7 +5,8 @@ bench/joint_slip/run.py and bench/direct_shear/run.py (doc/validation.rst).
 * A plane-strain specimen cut through by a closed joint under a confinement of 20 MPa slides
   at the single-plane-of-weakness condition (Jaeger) with friction, and at once without.
 * Direct shear of a block cut by a plane at 30 deg to its lattice carries tau = mu sigma_n and
-  dissipates mu sigma_n per unit area and slip.
+  dissipates mu sigma_n per unit area and slip; the frictional work of a face sliding at
+  0, 30 and 45 deg to the lattice under a known load is mu N s.
 * A joint normal to the load transmits it without opening.
 * Flaws: a particle on a flaw keeps its bonds on the side of the flaw's normal; end points too
   far away are refused; a flaw that cuts nothing is warned about.
@@ -71,6 +72,28 @@ def test_direct_shear_carries_mu_sigma_n_at_an_angle_to_the_lattice(tmp_path):
     print(f"direct shear 30 deg: tau/sigma_n = {ratio:.4f} (mu 0.5), work ratio {w:.4f}")
     assert abs(ratio / 0.5 - 1.0) < 0.03
     assert abs(w - 1.0) < 0.02
+
+
+@pytest.mark.parametrize("theta", [0.0, 30.0, 45.0])
+def test_sliding_face_dissipates_mu_n_per_unit_slip(tmp_path, theta):
+    """The frictional work of fix gpd/friction against an independent expectation: a 16 x 12 mm
+    block cut by a plane at theta to its lattice, the upper half pressed by a known load
+    N = sigma_n L (10 MPa x 16 mm) and driven at 0.5 m/s; over the steady slide the work is
+    mu N s, s the displacement of the driven grip (on average the slip of the plane: the elastic
+    shear of the halves is constant while tau is), within 0.5 %.  The tally of earlier versions
+    took each pair's slide from its own balance of two forces and found 0.978-0.984 here; the
+    work while the load is raised (no shear) is below 1e-4 of it."""
+    h = run(tmp_path, SHEAR, "slide", theta=theta, mu=0.5, vs=0.5, slide=2e-4, shift=0.25, ramp=3000,
+            settle=6000, L=0.016, Hh=0.006, grip=3)
+    slip, tau, work = h[:, 1], -h[:, 3], h[:, 4]
+    steady = slip >= 0.3 * slip[-1]
+    i0 = int(np.argmax(steady))
+    n_load = 10e6 * 0.016
+    ratio = (work[-1] - work[i0]) / (0.5 * n_load * (slip[-1] - slip[i0]))
+    print(f"sliding face, theta {theta:g}: W / (mu N s) = {ratio:.5f}, tau/sigma_n "
+          f"{tau[steady].mean() / 10e6:.5f}, work before shearing {work[0]:.2e} J")
+    assert abs(ratio - 1.0) < 0.005
+    assert abs(work[0]) < 1e-4 * work[-1]
 
 
 def test_joint_normal_to_the_load_transmits_it_without_opening(tmp_path):

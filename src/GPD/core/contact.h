@@ -207,15 +207,22 @@ inline double shared_contact_mass(double m_i, double m_j, bool prescribed_i, boo
   return m_pair / std::max(share, 1.0);
 }
 
-// Frictional work of a contact over the step: the tangential force against the sliding that
-// is left after it acts (zero for a pair that sticks exactly).
-template <int D>
-inline double frictional_work(const ContactForce<D> &c, const Vec<D> &w, const Vec<D> &n, double m_red, double dt)
+// Frictional work of a contact over a step (theory eq. 27a): the work its tangential force
+// ft (on j; -ft on i) does on the relative motion that actually follows, w1 = v_j - v_i at the
+// step's time, v^{n+1} = (v^{n+1/2} + v^{n+3/2}) / 2 with every force of the step, contacts
+// included. (Velocity Verlet's half-step kinetic energy changes by exactly f^{n+1}.v^{n+1} dt.)
+// Not the slide that the pair's own balance of two forces predicts: that assumes the pair
+// alone changes the relative velocity, with its shared mass, while each particle takes the
+// sum of all its contacts, and it undercounted the work of a sliding face by ~1 % per 0.5 of mu
+// at 1 m/s (bench/direct_shear). A sticking pair does no work once it has stopped.
+template <int D> inline Vec<D> tangential_force(const ContactForce<D> &c, const Vec<D> &n)
 {
-  const Vec<D> wn = w.dot(n) * n;
-  const Vec<D> ft = c.on_j - c.normal * n;
-  const Vec<D> slide = (w - wn) + dt * ft / m_red;
-  return -ft.dot(slide) * dt;
+  return c.on_j - c.normal * n;
+}
+
+template <int D> inline double frictional_work(const Vec<D> &ft, const Vec<D> &w1, double dt)
+{
+  return -ft.dot(w1) * dt;
 }
 
 // Geometry of a contact between two bodies (theory §4, eqs. 28a-28c). The line of centres of
