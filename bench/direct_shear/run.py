@@ -27,12 +27,19 @@ normal); theta 0 and 45 with mu 0.5 are run again with the lattice origin moved 
 Definitions (slip s = displacement of the upper grip along x since the start of shearing):
   * tau/sigma_n = mean shear stress / mean normal stress (both from the force on the held
     lower grip, per unit length of the plane) over the steady part, s >= 0.3 slide;
-  * W ratio = W_fric / (mu integral sigma_n L ds) over the same steady part, W_fric the
-    increase of the frictional work of fix gpd/friction over it, the integral by trapezoids
-    over the output (every 20 steps); mu = 0: W_fric / (integral sigma_n L ds) itself
-    (should be 0).  Also reported: the same ratio over the whole shearing run (from s = 0:
-    it includes the elastic shear of the halves before the plane slides, which does no
-    frictional work, so it is below 1 by about that displacement / slide).
+  * W ratio = W_fric / (mu integral N ds_p) over the same steady part, W_fric the increase of
+    the frictional work of fix gpd/friction over it; the reference is taken at the plane and
+    independently of the fix: s_p is the slip across the plane (mean x of the particles
+    within 1.5 spacings above it minus that of those below), N the normal force on it from the
+    upper half's momentum balance, N = M dV/dt - P (M, V its mass and vertical velocity, P the
+    applied load), both every 20 steps, the integral as sum of N over each interval times its
+    slip.  While the plane slides steadily this is the grips' sigma_n L times the grip's
+    displacement (also reported, "W ratio at the grips"); where the interface oscillates
+    (mu 0.7 at theta 30 and 45) the normal force on the plane and its slip rate swing
+    together (slip rate 1 +- 0.5 m/s) and the grips' product misses 2 % of the dissipation.
+    mu = 0: W_fric / (integral N ds_p) itself (should be 0).  Also reported: the ratio over
+    the whole shearing run (from s = 0: it includes the elastic shear of the halves before
+    the plane slides).
 Targets (the issue): tau/sigma_n = mu within 3 %, W_fric = mu integral(sigma_n ds) within 2 %;
 mu = 0: |tau|/sigma_n <= 0.01 (shear stress ~ 0).  Writes results.json, results.md and
 doc/figures/direct_shear.png; the runtime (wall, and CPU summed) is printed.
@@ -128,29 +135,40 @@ def run_case(theta, mu, vs=VS, slide=SLIDE, shift=SHIFT, dx=1e-3):
     h = np.loadtxt(WORK / f"{tag}.txt")
     r = dict(theta=theta, mu=mu, vs=vs, slide=slide, shift=shift, dx=dx, tag=tag,
              wall_s=time.time() - t0, cpu_s=ru.ru_utime + ru.ru_stime, plugin=sorted({plug, plugin_id()}))
-    r.update(measure(h, mu, slide))
+    r.update(measure(h, mu, slide, dt=2e-5 * dx))
     judge(r)
     print(f"  {tag}: tau/sn {r['tau_sn']:.5f} W ratio {fmt(r['w_ratio'], 5)} {r['verdict']}  "
           f"wall {r['wall_s']:.0f} s cpu {r['cpu_s']:.0f} s", flush=True)
     return r
 
 
-def measure(h, mu, slide):
+def measure(h, mu, slide, dt):
     # the input's shear column is -f_hold[1]/L, negative when the friction resists the upper
     # half's motion (+x): tau = -shear is positive against the sliding
     s, sn, tau, w = h[:, 1], h[:, 2], -h[:, 3], h[:, 4]
     st = s >= WINDOW * slide
     tau_sn = float(tau[st].mean() / sn[st].mean())
     ratio_series = tau[st] / sn[st]
-    def integral(sel):
-        return float(np.sum(0.5 * (sn[sel][1:] + sn[sel][:-1]) * np.diff(s[sel]))) * L
     i0 = int(np.argmax(st))
-    integ, integ_w = integral(slice(None)), integral(slice(i0, None))
+    # the reference at the plane: over each output interval the mean normal force on the plane
+    # from the upper half's momentum balance, N = M dV/dt - P (V its vertical velocity, P the
+    # applied load, negative downwards), times the slip across the plane in that interval
+    s_if, vy, p_app, m_top = h[:, 5], h[:, 6], h[:, 7], h[0, 8]
+    t = h[:, 0] * dt
+    n_if = m_top * np.diff(vy) / np.diff(t) - 0.5 * (p_app[1:] + p_app[:-1])
+    def integral_if(i):
+        return float(np.sum(n_if[i:] * np.diff(s_if[i:])))
+    def integral_grip(i):    # the grips' sigma_n L on the upper grip's displacement (as before)
+        return float(np.sum(0.5 * (sn[i:][1:] + sn[i:][:-1]) * np.diff(s[i:]))) * L
     dw, dw_w = float(w[-1] - w[0]), float(w[-1] - w[i0])
+    integ, integ_w, integ_g = integral_if(0), integral_if(i0), integral_grip(i0)
     m = mu if mu > 0 else 1.0
     return dict(tau_sn=tau_sn, tau_sn_std=float(ratio_series.std()), tau_sn_min=float(ratio_series.min()),
                 tau_sn_max=float(ratio_series.max()), sn_mean=float(sn[st].mean()), slip_end=float(s[-1]),
+                sn_if_mean=float(n_if[i0:].mean() / L), slip_if=float(s_if[-1] - s_if[i0]),
+                slip_grip=float(s[-1] - s[i0]),
                 w_fric=dw_w, int_sn_ds=integ_w, w_ratio=dw_w / (m * integ_w),
+                int_sn_ds_grip=integ_g, w_ratio_grip=dw_w / (m * integ_g),
                 w_fric_total=dw, int_sn_ds_total=integ, w_ratio_total=dw / (m * integ),
                 curve=[[float(f"{v:.5g}") for v in row]
                        for row in np.c_[s, tau / np.where(sn != 0, sn, np.nan)][:: max(1, len(s) // 400)]])
@@ -227,14 +245,15 @@ def report(res):
                   f"{sw['load']:.1f} on 2 cores; git {sw.get('git', '?')}, plugin {', '.join(sw.get('plugins', []))}); sigma_n = 10 MPa, vs = {sw['vs']:g} m/s, slide = "
                   f"{sw['slide'] * 1e3:g} mm, lattice origin shift {sw['shift']:g} dx, dx 1 mm.", "",
                   "| theta (deg) | mu | tau/sigma_n | (tau/sigma_n)/mu - 1 | min / max of tau/sigma_n (steady part) | "
-                  "W_fric (J) | mu int(sigma_n L ds) (J) | W ratio | W ratio whole run | verdict |",
-                  "|---|---|---|---|---|---|---|---|---|---|"]
+                  "W_fric (J) | mu int(N ds_p) at the plane (J) | W ratio | W ratio at the grips | W ratio whole run | verdict |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in sorted(sw["cases"], key=lambda r: (r["mu"], r["theta"])):
             mi = r["mu"] * r["int_sn_ds"]
             lines.append(f"| {r['theta']:g} | {r['mu']:g} | {r['tau_sn']:.5f} | "
                          f"{(fmt(r['tau_err'] * 100, 2) + ' %') if r['mu'] > 0 else 'n/a'} | "
                          f"{r['tau_sn_min']:.4f} / {r['tau_sn_max']:.4f} | {r['w_fric']:.3f} | {mi:.3f} | "
-                         f"{fmt(r['w_ratio'], 5)} | {fmt(r['w_ratio_total'], 5)} | {r['verdict']} |")
+                         f"{fmt(r['w_ratio'], 5)} | {fmt(r.get('w_ratio_grip'), 5)} | {fmt(r['w_ratio_total'], 5)} | "
+                         f"{r['verdict']} |")
         fin = [r for r in sw["cases"] if r["mu"] > 0]
         z = [r for r in sw["cases"] if r["mu"] == 0]
         wt = max(fin, key=lambda r: abs(r["tau_err"]))
