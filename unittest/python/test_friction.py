@@ -87,6 +87,33 @@ def test_single_particle_slides_as_the_rigid_block(make_lmp):
     assert work == pytest.approx(expected_work, rel=1e-2)
 
 
+def test_frictional_work_of_a_particle_brought_to_rest(make_lmp):
+    """A particle launched along the slope at u = 1e-4 m/s, theta = 15 deg (tan theta < mu_s),
+    slides for about 6600 steps and comes to rest: the friction has taken its kinetic energy
+    and the work of gravity on the way, W = m u^2 / 2 + m g (sin theta dx - cos theta dy)
+    (independent of the tally), within 0.1 % (0.99986; 0.99971 with the tally of earlier
+    versions)."""
+    u = 1e-4
+    lmp = make_lmp()
+    text = incline(15.0, block="19.5 20.5 3.5 4.5", steps=0)
+    lmp.commands_string(text)
+    y0 = lmp.extract_compute("xc", 0, 1)[1]
+    lmp.command(f"velocity block set {u} 0 NULL units box")
+    lmp.command("compute vc block reduce ave vx")
+    lmp.command("run 12000")
+    dx = lmp.extract_variable("x") - lmp.extract_variable("x0")
+    dy = lmp.extract_compute("xc", 0, 1)[1] - y0
+    th = math.radians(15.0)
+    m = 2.65e-3
+    expected = 0.5 * m * u * u + m * G * (math.sin(th) * dx - math.cos(th) * dy)
+    work = lmp.extract_fix("fr", 0, 1, 0)
+    v_end = lmp.extract_compute("vc", 0, 0)
+    print(f"launched at {u:g} m/s: slid {dx:.3e} m, W_f {work:.6e}, m u^2/2 + W_g {expected:.6e}, "
+          f"ratio {work / expected:.5f}, velocity left {v_end:.1e} m/s")
+    assert abs(v_end) < 1e-3 * u
+    assert work == pytest.approx(expected, rel=1e-3, abs=0.0)
+
+
 def test_block_slides_as_the_rigid_block(make_lmp):
     steps = 40000
     dx, _ = run(make_lmp, incline(30.0, steps=steps))

@@ -66,7 +66,7 @@ def energy_rows(log):
 @pytest.mark.parametrize("v,dtf", [
     (50, 0.51), (50, 0.85),
     pytest.param(50, 0.68, marks=pytest.mark.xfail(
-        strict=True, reason="known miss: 2.6 % rise over 10 steps during the main fracture (step 460)")),
+        strict=True, reason="known miss: 2.8 % rise over 10 steps during the main fracture (step 460)")),
     (500, 0.85), (2000, 0.85)])
 def test_impact_adds_no_energy(tmp_path, v, dtf):
     (tmp_path / "in.impact").write_text(gpdtest.plugin_header() + INPUT.replace("@ROCK@", str(gpdtest.ROCK_FILE)))
