@@ -213,8 +213,9 @@ inline double shared_contact_mass(double m_i, double m_j, bool prescribed_i, boo
 // included. (Velocity Verlet's half-step kinetic energy changes by exactly f^{n+1}.v^{n+1} dt.)
 // Not the slide that the pair's own balance of two forces predicts: that assumes the pair
 // alone changes the relative velocity, with its shared mass, while each particle takes the
-// sum of all its contacts, and it undercounted the work of a sliding face by ~1 % per 0.5 of mu
-// at 1 m/s (bench/direct_shear). A sticking pair does no work once it has stopped.
+// sum of all its contacts, and it undercounted the work of a sliding face in proportion to
+// mu / v (0.8 % at mu 0.5 and 1 m/s, bench/direct_shear), and the energy of a pair brought to a
+// stop. A sticking pair does no work once it has stopped.
 template <int D> inline Vec<D> tangential_force(const ContactForce<D> &c, const Vec<D> &n)
 {
   return c.on_j - c.normal * n;
