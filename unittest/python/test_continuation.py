@@ -141,9 +141,11 @@ print "{globals}" file {name}.globals screen no
 def globals_line(fric, damage=True):
     words = []
     if damage:
-        words.append("breaks $(f_dmg[1]) $(f_dmg[2]) $(f_dmg[3]) cohesive $(f_dmg[4]:%.17g)")
+        words.append("breaks $(f_dmg[1]) $(f_dmg[2]) $(f_dmg[3]) cohesive $(f_dmg[4]:%.17g) "
+                     "released $(f_dmg[5]:%.17g)")
     if fric:
-        words.append(f"work $(f_{fric}[1]:%.17g) stick $(f_{fric}[2]) slip $(f_{fric}[3])")
+        words.append(f"work $(f_{fric}[1]:%.17g) stick $(f_{fric}[2]) slip $(f_{fric}[3]) "
+                     f"contact $(f_{fric}[4]:%.17g)")
     return " ".join(words)
 
 
@@ -210,6 +212,8 @@ def test_split_and_restart_continue_exactly(tmp_path, scene):
         if has_damage:
             assert g["breaks"] == ref_glob["breaks"], name
             assert g["cohesive"][0] == pytest.approx(ref_glob["cohesive"][0], rel=1e-12, abs=0.0), name
+            assert g["released"][0] == pytest.approx(ref_glob["released"][0], rel=1e-12, abs=0.0), name
         if fric:
             assert g["stick"] == ref_glob["stick"] and g["slip"] == ref_glob["slip"], name
             assert g["work"][0] == pytest.approx(ref_glob["work"][0], rel=1e-12, abs=0.0), name
+            assert g["contact"][0] == pytest.approx(ref_glob["contact"][0], rel=1e-12, abs=0.0), name
