@@ -77,3 +77,36 @@ def memory_reports(text):
     return [((float(m.group(1)), float(m.group(2)), float(m.group(3))), m.start())
             for m in re.finditer(rf"Per MPI rank memory allocation \(min/avg/max\) = {num} \| {num} \| {num} Mbytes",
                                  text)]
+
+
+def close_runs(meta, results, work, t_start):
+    """After the runs: the wall time, the load average at the end and the LAMMPS version (the
+    first line of the first completed run's log) into meta."""
+    import time
+    meta["total_minutes"] = (time.time() - t_start) / 60.0
+    try:
+        meta["machine"]["loadavg_end"] = open("/proc/loadavg").read().split()[:3]
+    except OSError:
+        pass
+    first = next((Path(work) / r["id"] / "log.lammps" for r in results if "failed" not in r and "skipped" not in r),
+                 None)
+    meta["lammps"] = first.read_text().splitlines()[0].strip() if first else "LAMMPS ?"
+
+
+def publish(outdir, out, write_markdown, plot, tag):
+    """Write results.json, results.md (write_markdown(path)) and the figures (plot(); a failure
+    there is only reported: the numbers matter more than the picture), print the table; the
+    exit code is 1 if a run failed."""
+    import json
+    outdir = Path(outdir)
+    (outdir / "results.json").write_text(json.dumps(out, indent=1) + "\n")
+    write_markdown(outdir / "results.md")
+    try:
+        plot()
+    except Exception as exc:
+        print(f"[{tag}] plot failed: {exc}", flush=True)
+    print((outdir / "results.md").read_text())
+    failed = [r for r in out["runs"] if "failed" in r]
+    if failed:
+        print(f"[{tag}] {len(failed)} runs failed", flush=True)
+    return 1 if failed else 0

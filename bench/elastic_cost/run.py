@@ -536,27 +536,12 @@ def main():
     for i, case in enumerate(cases, 1):
         print(f"[bench] {i}/{len(cases)} {case['id']}", flush=True)
         results.append(run_case(case, matfile, lambda s: print(s, flush=True)))
-    meta["total_minutes"] = (time.time() - t_start) / 60.0
-    try:
-        meta["machine"]["loadavg_end"] = open("/proc/loadavg").read().split()[:3]
-    except OSError:
-        pass
-    first_log = next((WORK / r["id"] / "log.lammps" for r in results if "failed" not in r), None)
-    meta["lammps"] = first_log.read_text().splitlines()[0].strip() if first_log else "LAMMPS ?"
+    benchlib.close_runs(meta, results, WORK, t_start)
 
     cost, errors = aggregate(results)
     out = dict(meta=meta, cost=cost, wave_speed_error=errors, no_error_reason=NO_ERROR, runs=results)
-    (outdir / "results.json").write_text(json.dumps(out, indent=1) + "\n")
-    write_markdown(outdir / "results.md", meta, cost, errors)
-    try:
-        make_plot(outdir / "cost_vs_error.png", cost, errors)
-    except Exception as exc:          # the numbers matter more than the picture
-        print(f"[bench] plot failed: {exc}", flush=True)
-    print((outdir / "results.md").read_text())
-    failed = [r for r in results if "failed" in r]
-    if failed:
-        print(f"[bench] {len(failed)} runs failed", flush=True)
-    return 1 if failed else 0
+    return benchlib.publish(outdir, out, lambda md: write_markdown(md, meta, cost, errors),
+                            lambda: make_plot(outdir / "cost_vs_error.png", cost, errors), "bench")
 
 
 if __name__ == "__main__":

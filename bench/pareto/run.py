@@ -771,13 +771,7 @@ def main():
     for i, case in enumerate(cases, 1):
         print(f"[pareto] {i}/{len(cases)} {case['id']}", flush=True)
         results.append(run_case(case, matfile, lambda s: print(s, flush=True)))
-    meta["total_minutes"] = (time.time() - t_start) / 60.0
-    try:
-        meta["machine"]["loadavg_end"] = open("/proc/loadavg").read().split()[:3]
-    except OSError:
-        pass
-    first = next((WORK / r["id"] / "log.lammps" for r in results if "failed" not in r), None)
-    meta["lammps"] = first.read_text().splitlines()[0].strip() if first else "LAMMPS ?"
+    benchlib.close_runs(meta, results, WORK, t_start)
     if args.merge and (outdir / "results.json").exists():
         old = json.loads((outdir / "results.json").read_text())
         kept = [r for r in old["runs"] if r["problem"] not in args.problems]
@@ -787,17 +781,8 @@ def main():
         results = kept + results
     series, comparisons = aggregate(results, args)
     out = dict(meta=meta, series=series, comparisons=comparisons, runs=results)
-    (outdir / "results.json").write_text(json.dumps(out, indent=1) + "\n")
-    write_markdown(outdir / "results.md", meta, series, comparisons, results)
-    try:
-        make_plot(outdir / "pareto.png", series)
-    except Exception as exc:
-        print(f"[pareto] plot failed: {exc}", flush=True)
-    print((outdir / "results.md").read_text())
-    failed = [r for r in results if "failed" in r]
-    if failed:
-        print(f"[pareto] {len(failed)} runs failed", flush=True)
-    return 1 if failed else 0
+    return benchlib.publish(outdir, out, lambda md: write_markdown(md, meta, series, comparisons, results),
+                            lambda: make_plot(outdir / "pareto.png", series), "pareto")
 
 
 if __name__ == "__main__":

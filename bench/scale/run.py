@@ -653,26 +653,11 @@ def main():
         print(f"[scale] {i}/{len(cases)} {case['id']} ({case['natoms_planned']:,} particles, "
               f"{case['steps']} steps)", flush=True)
         results.append(run_case(case, matfile, lambda s: print(s, flush=True)))
-    meta["total_minutes"] = (time.time() - t_start) / 60.0
-    try:
-        meta["machine"]["loadavg_end"] = open("/proc/loadavg").read().split()[:3]
-    except OSError:
-        pass
-    first = next((WORK / r["id"] / "log.lammps" for r in results if "failed" not in r and "skipped" not in r), None)
-    meta["lammps"] = first.read_text().splitlines()[0].strip() if first else "LAMMPS ?"
+    benchlib.close_runs(meta, results, WORK, t_start)
     summ, flat = aggregate(results)
     out = dict(meta=meta, summary=summ, flat=flat, runs=results)
-    (outdir / "results.json").write_text(json.dumps(out, indent=1) + "\n")
-    write_markdown(outdir / "results.md", meta, summ, flat, results)
-    try:
-        make_plots(outdir, summ, flat)
-    except Exception as exc:
-        print(f"[scale] plot failed: {exc}", flush=True)
-    print((outdir / "results.md").read_text())
-    failed = [r for r in results if "failed" in r]
-    if failed:
-        print(f"[scale] {len(failed)} runs failed", flush=True)
-    return 1 if failed else 0
+    return benchlib.publish(outdir, out, lambda md: write_markdown(md, meta, summ, flat, results),
+                            lambda: make_plots(outdir, summ, flat), "scale")
 
 
 if __name__ == "__main__":
