@@ -655,7 +655,6 @@ template <int D> void PairGPDBond::energy_before_breaks()
   const int *type = atom->type;
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
-  const double *lcorr = bonds->atom_column(col_correction);
   const double *stiffness = bonds->atom_column(col_stiffness);
   const int nthreads = threads();
   (void) nthreads;
@@ -665,28 +664,9 @@ template <int D> void PairGPDBond::energy_before_breaks()
 #if defined(_OPENMP)
 #pragma omp parallel for num_threads(nthreads) schedule(static)
 #endif
-  for (int i = 0; i < nlocal; i++) {
-    fragment[i] = !solid->has_material(type[i]) || bonds->flag(i, fragment_mask);
-    if (fragment[i]) {
-      gpd::store_block<D>(Mat::Identity(), defgrad[i]);
-      continue;
-    }
-    double G[D * D];
-    bond_loops<D>().deformation_sum(a, x, i, G);
-    const Mat F = gpd::deformation_gradient<D>(gpd::load_block<D>(G), gpd::load_correction<D>(lcorr + 9 * (size_t) i));
-    gpd::store_block<D>(F, defgrad[i]);
-  }
-  comm_fields.clear();
-  comm_fields.add(defgrad[0], 9, D * D);
-  comm_fields.add(fragment, 1, 1);
-  comm_fields.add(losing, 1, 1);
-  comm->forward_comm(this, comm_fields.width());
+  for (int i = 0; i < nlocal; i++) deformation_of<D>(a, i);
+  send_deformation<D>(true);
   const bool hourglass = params.c_hourglass > 0.0;
-  constexpr int B = gpd::kColumnBlock<D>;
-  if (hourglass) {
-    fcolumns.resize((size_t) B * nall);
-    for (int i = 0; i < nall; i++) gpd::to_columns<D>(defgrad[i], &fcolumns[(size_t) B * i]);
-  }
   release_set.clear();
   energy_before.clear();
   in_release.assign(nlocal, 0);
@@ -708,6 +688,41 @@ template <int D> void PairGPDBond::energy_before_breaks()
     release_set.push_back(i);
     energy_before.push_back(e);
     in_release[i] = 1;
+  }
+}
+
+// Pass 1 for local particle i (eq. 6): its fragment flag, and F_i into defgrad[i] (F = I for
+// a free fragment or a particle without material).
+template <int D> gpd::Mat<D> PairGPDBond::deformation_of(const gpd::ActiveBonds &a, int i)
+{
+  using Mat = gpd::Mat<D>;
+  fragment[i] = !solid->has_material(atom->type[i]) || bonds->flag(i, fragment_mask);
+  if (fragment[i]) {
+    gpd::store_block<D>(Mat::Identity(), defgrad[i]);
+    return Mat::Identity();
+  }
+  double G[D * D];
+  bond_loops<D>().deformation_sum(a, atom->x[0], i, G);
+  const Mat F = gpd::deformation_gradient<D>(gpd::load_block<D>(G),
+                                             gpd::load_correction<D>(bonds->atom_column(col_correction) + 9 * (size_t) i));
+  gpd::store_block<D>(F, defgrad[i]);
+  return F;
+}
+
+// F and the fragment flags (and the losing flags, before breaks are applied) to the ghosts;
+// the padded columns of F for the hourglass pass
+template <int D> void PairGPDBond::send_deformation(bool with_losing)
+{
+  comm_fields.clear();
+  comm_fields.add(defgrad[0], 9, D * D);
+  comm_fields.add(fragment, 1, 1);
+  if (with_losing) comm_fields.add(losing, 1, 1);
+  comm->forward_comm(this, comm_fields.width());
+  if (params.c_hourglass > 0.0) {
+    constexpr int B = gpd::kColumnBlock<D>;
+    const int nall = atom->nlocal + atom->nghost;
+    fcolumns.resize((size_t) B * nall);
+    for (int i = 0; i < nall; i++) gpd::to_columns<D>(defgrad[i], &fcolumns[(size_t) B * i]);
   }
 }
 
@@ -776,20 +791,9 @@ template <int D> void PairGPDBond::compute_dim()
 #pragma omp parallel for num_threads(nthreads) schedule(static) reduction(min : first_bad)
 #endif
   for (int i = 0; i < nlocal; i++) {
-    fragment[i] = !solid->has_material(type[i]) || bonds->flag(i, fragment_mask);
-    if (fragment[i]) {
-      gpd::store_block<D>(Mat::Identity(), defgrad[i]);
-      continue;
-    }
-    Mat F;
-    if (releasing && !losing[i]) {    // its bonds are those F was computed from before the breaks
-      F = gpd::load_block<D>(defgrad[i]);
-    } else {
-      double G[D * D];
-      bond_loops<D>().deformation_sum(a, x, i, G);
-      F = gpd::deformation_gradient<D>(gpd::load_block<D>(G), gpd::load_correction<D>(lcorr + 9 * (size_t) i));
-      gpd::store_block<D>(F, defgrad[i]);
-    }
+    // a particle that keeps its bonds has F from before the breaks, from the same bonds
+    const Mat F = releasing && !losing[i] ? gpd::load_block<D>(defgrad[i]) : deformation_of<D>(a, i);
+    if (fragment[i]) continue;
     const double J = F.determinant();
     if (!F.allFinite() || !(J < HUGE_VAL) || (!(J > 0.0) && stiffness[i] == 1.0)) first_bad = std::min(first_bad, i);
   }
@@ -798,17 +802,10 @@ template <int D> void PairGPDBond::compute_dim()
     const double J = F.determinant();
     inverted_particle(first_bad, J, F.allFinite() && J < HUGE_VAL);
   }
-  comm_fields.clear();
-  comm_fields.add(defgrad[0], 9, D * D);
-  comm_fields.add(fragment, 1, 1);
-  comm->forward_comm(this, comm_fields.width());
+  send_deformation<D>(false);
   const int nall = nlocal + atom->nghost;
   constexpr int B = gpd::kColumnBlock<D>;
   const gpd::BondLoops<D> &loops = bond_loops<D>();
-  if (hourglass) {
-    fcolumns.resize((size_t) B * nall);
-    for (int i = 0; i < nall; i++) gpd::to_columns<D>(defgrad[i], &fcolumns[(size_t) B * i]);
-  }
 
   // pass 2: stress P (eq. 9) and hourglass stress (eq. 13) -> A = (P + P_hg) L; the direct
   // hourglass bond force k e (eq. 12) is applied here, where e is known

@@ -123,6 +123,8 @@ class PairGPDBond : public Pair {
   template <int D> void update_corrections();
   template <int D> void compute_dim();
   template <int D> void energy_before_breaks();
+  template <int D> gpd::Mat<D> deformation_of(const gpd::ActiveBonds &a, int i);
+  template <int D> void send_deformation(bool with_losing);
   template <int D> void tally_virial(bool need_fcolumns);
   template <int D> void build_row(const gpd::BondTable &t, int i);
   void resize_rows(int nlocal, int D);
