@@ -21,6 +21,7 @@ m/rho is dx^2 (2D, per unit thickness) or dx^3 (3D).
 import math
 import os
 import pathlib
+import re
 import shlex
 import subprocess
 import sys
@@ -412,6 +413,12 @@ def read_dump(path):
 
 def log_text(path):
     return pathlib.Path(path).read_text(errors="replace")
+
+
+def thermo_rows(log, ncols):
+    """The thermo rows of a LAMMPS log with ncols columns (step first), as an array."""
+    rows = [line.split() for line in log.splitlines() if re.match(r"^\s+\d+\s+[-0-9.e]+\s", line)]
+    return np.array([[float(w) for w in r] for r in rows if len(r) == ncols])
 
 
 def expect_error(make_lmp, text, pattern):

@@ -15,8 +15,6 @@ SPH can rise as well as fall, by up to 0.01 J here at steps 21-28, when W_coh ex
 0.01 J; the account of that energy is not done yet.)
 """
 
-import re
-
 import numpy as np
 
 import gpdtest
@@ -55,8 +53,7 @@ def run(tmp_path, nprocs):
     res = gpdtest.run_lmp("in.coh", tmp_path, nprocs=nprocs, timeout=600, variables={"golden": GOLDEN})
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-2000:]
     log = gpdtest.log_text(tmp_path / "log.lammps")
-    rows = [line.split() for line in log.splitlines() if re.match(r"^\s+\d+\s+[-0-9.e]+\s", line)]
-    return np.array([[float(w) for w in r] for r in rows if len(r) == 8])
+    return gpdtest.thermo_rows(log, 8)
 
 
 def test_cohesive_work_is_bounded_by_the_dissipated_energy(tmp_path):

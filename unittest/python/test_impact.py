@@ -18,8 +18,6 @@ Expectations (DESIGN: contacts are ideal plastic, they only dissipate):
 (The test sampled every tenth step before and saw none of the misses.)
 """
 
-import re
-
 import numpy as np
 import pytest
 
@@ -61,8 +59,7 @@ run ${steps}
 
 
 def energy_rows(log):
-    rows = [line.split() for line in log.splitlines() if re.match(r"^\s+\d+\s+[-0-9.e]+\s", line)]
-    return np.array([[float(w) for w in r] for r in rows if len(r) == 9])
+    return gpdtest.thermo_rows(log, 9)
 
 
 CASES = [(50, 0.45), (50, 0.51), (50, 0.68), (50, 0.8), (50, 0.85), (500, 0.85), (2000, 0.85)]

@@ -12,8 +12,6 @@ test can fail); the released energy is positive; 1 and 2 ranks give the same val
 round-off (the particles whose energy a break changes include ghosts' partners).
 """
 
-import re
-
 import numpy as np
 
 import gpdtest
@@ -49,8 +47,7 @@ def run(tmp_path, nprocs):
     res = gpdtest.run_lmp("in.released", tmp_path, nprocs=nprocs, timeout=600)
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-2000:]
     log = gpdtest.log_text(tmp_path / "log.lammps")
-    rows = [line.split() for line in log.splitlines() if re.match(r"^\s+\d+\s+[-0-9.e]+\s", line)]
-    return np.array([[float(w) for w in r] for r in rows if len(r) == 6])
+    return gpdtest.thermo_rows(log, 6)
 
 
 def test_released_energy_closes_the_account(tmp_path):
