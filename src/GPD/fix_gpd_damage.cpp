@@ -262,6 +262,7 @@ void FixGPDDamage::init()
 {
   pair = PairGPDBond::find(lmp);
   if (!pair) error->all(FLERR, "fix gpd/damage requires pair_style gpd/bond");
+  pair->request_cauchy_stress();    // the stresses of eq. 21 from the pair's own evaluation
   bonds = FixGPDBonds::find(lmp);
   if (!bonds) error->all(FLERR, "fix gpd/damage: pair gpd/bond has no bond store yet");
   if (modify->get_fix_by_style("^gpd/damage").size() > 1)
@@ -274,11 +275,13 @@ void FixGPDDamage::init()
   // Hoek-Brown parameters per type: the pair's material, overridden by the fix keywords
   const gpd::SolidModel &model = pair->model();
   strength.assign(atom->ntypes + 1, gpd::Strength());
+  gauge_terms.assign(atom->ntypes + 1, gpd::GaugeConstants());
   for (int t = 1; t <= atom->ntypes; t++) {
     const gpd::Material *m = model.material_of_type(t);
     if (!m) continue;
     const gpd::StrengthProblem p = gpd::make_strength(*m, overrides[t], options, strength[t]);
     if (!p.ok()) error->all(FLERR, "fix gpd/damage: {} of type {} {}", p.subject, t, p.predicate);
+    gauge_terms[t] = gpd::gauge_constants(strength[t].hb, strength[t].sigma_t);
     // the envelope closes at s sigma_c / m_b: a larger tension cut-off could never be reached
     // on every plane, so it is lowered to the tip (decisions.rst, "tension cut-off")
     if (strength[t].capped && comm->me == 0)
@@ -467,15 +470,65 @@ void FixGPDDamage::end_of_step()
   update_damage();
 }
 
+/* ----------------------------------------------------------------------
+   screen yes, a step with nothing near failure anywhere: every bond evaluate() tests joins two
+   particles of the group with material, and can reach onset only if (g_i + g_j) / 2 >=
+   lambda_ij >= lambda_min_i (eq. 22e). With B the largest gauge bound of these particles on
+   all ranks, no bond can fail if B < 2 margin lambda_min_i - b_i for every particle i (a
+   particle with bonds to another type: never). One pass over the local atoms with the pair's
+   stresses and one reduction; no ghost stresses, no gauges (the step then breaks nothing,
+   exactly as the full test would find).
+------------------------------------------------------------------------- */
+
+// an upper bound of the gauge of a particle of this type with the Cauchy stress `voigt` (0
+// without material)
+double FixGPDDamage::gauge_bound(int ti, const double *voigt) const
+{
+  return pair->model().has_material(ti) ? gpd::failure_gauge_bound(gauge_terms[ti], voigt, domain->dimension) : 0.0;
+}
+
+bool FixGPDDamage::quiet_step(const double *sigma_local)
+{
+  const double inf = std::numeric_limits<double>::infinity();
+  const int nlocal = atom->nlocal;
+  const int *type = atom->type;
+  const int *mask = atom->mask;
+  const gpd::SolidModel &model = pair->model();
+  double mine[2] = {0.0, -inf}, all[2];    // largest bound, minus the smallest room
+  for (int i = 0; i < nlocal; i++) {
+    const int ti = type[i];
+    if (!(mask[i] & groupbit) || !model.has_material(ti)) continue;
+    const double b = gauge_bound(ti, sigma_local + 6 * (size_t) i);
+    const double lam = 2.0 * SCREEN_MARGIN * lambda_min[i];
+    // room of particle i, less a round-off allowance (a NaN bound leaves none; no bonds: all)
+    const double room = mixed[i] != 0.0 ? -inf
+        : std::isinf(lam)               ? inf
+                                        : lam - b - 1e-12 * (std::fabs(lam) + std::fabs(b));
+    if (!(b <= mine[0])) mine[0] = b > mine[0] ? b : inf;
+    if (!(-room <= mine[1])) mine[1] = -room > mine[1] ? -room : inf;
+  }
+  MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_MAX, world);
+  return all[0] < -all[1];
+}
+
 void FixGPDDamage::evaluate()
 {
   grow_work();
   const int nlocal = atom->nlocal;
   const int *type = atom->type;
+  const int *mask = atom->mask;
   const GPDSolidState solid = pair->state();
   const gpd::SolidModel &model = pair->model();
   const gpd::BondTable t = bonds->table();
-  for (int i = 0; i < nlocal; i++) solid.cauchy_stress(i, type[i], sigma[i]);    // damaged stress (theory §3.3)
+  const int nall = nlocal + atom->nghost;
+  const int dim = domain->dimension;
+  const bool by_particle = screen && lambda_ready;
+  if (by_particle && !smooth && solid.sigma && quiet_step(solid.sigma)) {
+    bonds->commit_breaks();
+    return;
+  }
+  // damaged stress (theory §3.3)
+  for (int i = 0; i < nlocal; i++) solid.cauchy_stress(i, type[i], sigma[i]);
   comm_fields.clear();
   comm_fields.add(sigma[0], 6, 6);
   comm->forward_comm(this, comm_fields.width());
@@ -491,29 +544,22 @@ void FixGPDDamage::evaluate()
     comm->forward_comm(this, comm_fields.width());
   }
   // gauges of the elastic domain (eq. 22e): bonds between particles well inside it are skipped
-  const int nall = nlocal + atom->nghost;
-  const int dim = domain->dimension;
   auto exact_gauge = [&](int i) {
     const int ti = type[i];
-    return model.has_material(ti) ? gpd::failure_gauge(strength[ti].hb, strength[ti].sigma_t,
-                                                       gpd::from_voigt(Eigen::Map<const gpd::Voigt6>(sigma[i])), dim)
-                                  : 0.0;
+    return model.has_material(ti)
+        ? gpd::failure_gauge(gauge_terms[ti], gpd::from_voigt(Eigen::Map<const gpd::Voigt6>(sigma[i])), dim)
+        : 0.0;
   };
   // screen yes first skips the particles whose bonds all pass the gauge test: the gauge of
   // every partner is at most the largest bound on this rank (local and ghost atoms), every
   // bond's factor at least the particle's smallest. The bounds need no eigen solver; the
   // gauges themselves (< 0: not yet computed) only for the bonds tested one by one
-  const bool by_particle = screen && lambda_ready;
   double b_max = 0.0;
   gauge.resize(nall);
   if (by_particle) {
     bound.resize(nall);
     for (int i = 0; i < nall; i++) {
-      const int ti = type[i];
-      bound[i] = model.has_material(ti)
-          ? gpd::failure_gauge_bound(strength[ti].hb, strength[ti].sigma_t,
-                                     gpd::from_voigt(Eigen::Map<const gpd::Voigt6>(sigma[i])), dim)
-          : 0.0;
+      bound[i] = gauge_bound(type[i], sigma[i]);
       gauge[i] = -1.0;
     }
     b_max = gpd::largest_gauge(bound.data(), nall);
@@ -528,7 +574,6 @@ void FixGPDDamage::evaluate()
   // of a bond uses its own factor, drawn only when the gauges come close
 
   double **x = atom->x;
-  const int *mask = atom->mask;
   const tagint *tag = atom->tag;
   double *cohesive = softening ? bonds->bond_column(col_cohesive) : nullptr;
   for (int i = 0; i < nlocal; i++) {

@@ -15,6 +15,7 @@ FixStyle(gpd/damage,FixGPDDamage);
 
 #include "gpd_comm.h"
 
+#include "failure.h"
 #include "flaw.h"
 #include "heterogeneity.h"
 #include "strength.h"
@@ -72,6 +73,7 @@ class FixGPDDamage : public Fix {
   bool flaws_applied;
 
   std::vector<gpd::Strength> strength;    // per type
+  std::vector<gpd::GaugeConstants> gauge_terms;    // per type, of strength (eq. 22e)
   class PairGPDBond *pair;
   class FixGPDBonds *bonds;
   int col_cohesive;     // the store's per-bond column: length at break, largest opening
@@ -101,6 +103,8 @@ class FixGPDDamage : public Fix {
   void evaluate();
   void update_damage();
   void screen_bounds();
+  bool quiet_step(const double *sigma_local);
+  double gauge_bound(int type, const double *voigt) const;
   void set_face_normal(const struct GPDSolidState &solid, int i, int j, size_t slot, const gpd::Vec3 &m);
   double automatic_cone();
   void grow_work();

@@ -343,6 +343,8 @@ std::string PairGPDBond::read_material_file(const std::string &file, std::string
 
 void PairGPDBond::init_style()
 {
+  cauchy_wanted = false;    // asked for again by the fixes' init()
+  cauchy_ready = false;
   if (!atom->tag_enable) error->all(FLERR, "pair_style gpd/bond requires atom IDs (atom_modify id yes)");
   if (atom->map_style == Atom::MAP_NONE)
     error->all(FLERR,
@@ -732,6 +734,7 @@ void PairGPDBond::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   state_ready = false;
+  cauchy_ready = false;
   if (!bonds || !bonds->created()) return;
   if (domain->dimension == 2)
     compute_dim<2>();
@@ -810,18 +813,27 @@ template <int D> void PairGPDBond::compute_dim()
   // pass 2: stress P (eq. 9) and hourglass stress (eq. 13) -> A = (P + P_hg) L; the direct
   // hourglass bond force k e (eq. 12) is applied here, where e is known
   const bool energy = eflag_either;
+  // the Cauchy stresses a fix asked for, from the same evaluation of the law (GPDSolidState::sigma)
+  if (cauchy_wanted) cauchy_local.resize((size_t) 6 * nlocal);
+  double *cauchy = cauchy_wanted ? cauchy_local.data() : nullptr;
 #if defined(_OPENMP)
 #pragma omp parallel for num_threads(nthreads) schedule(static)
 #endif
   for (int i = 0; i < nlocal; i++) {
     if (fragment[i]) {
       gpd::store_block<D>(Mat::Zero(), astress[i]);
+      if (cauchy)
+        for (int c = 0; c < 6; c++) cauchy[6 * (size_t) i + c] = 0.0;
       continue;
     }
     const Mat Fi = gpd::load_block<D>(defgrad[i]);
     Mat P;
     double w = 0.0;
-    solid->piola<D>(Fi, type[i], stiffness[i], P, w);
+    if (cauchy) {
+      solid->piola_cauchy<D>(Fi, type[i], stiffness[i], P, w, cauchy + 6 * (size_t) i);
+    } else {
+      solid->piola<D>(Fi, type[i], stiffness[i], P, w);
+    }
     const double Vi = solid->thickness_factor() * measure[i];
     double e_hg = 0.0;
     const bool energy_i = energy || (releasing && in_release[i]);
@@ -835,6 +847,7 @@ template <int D> void PairGPDBond::compute_dim()
     gpd::store_block<D>(P * gpd::load_correction<D>(lcorr + 9 * (size_t) i), astress[i]);
     if (energy_i) particle_energy[i] = Vi * w + e_hg;
   }
+  cauchy_ready = cauchy != nullptr;
   comm_fields.clear();
   comm_fields.add(astress[0], 9, D * D);
   comm->forward_comm(this, comm_fields.width());
@@ -994,6 +1007,8 @@ GPDSolidState PairGPDBond::state() const
   s.rows = rows();
   s.correction = bonds ? bonds->atom_column(col_correction) : nullptr;
   s.valid = state_ready;
+  s.sigma = state_ready && cauchy_ready && cauchy_local.size() >= (size_t) 6 * atom->nlocal ? cauchy_local.data()
+                                                                                           : nullptr;
   return s;
 }
 
@@ -1007,6 +1022,10 @@ void GPDSolidState::deformation_gradient(int i, double F9[9]) const
 
 void GPDSolidState::cauchy_stress(int i, int type, double sigma[6]) const
 {
+  if (this->sigma) {    // as the pair computed it with its forces (the same bits as below)
+    for (int c = 0; c < 6; c++) sigma[c] = this->sigma[6 * (size_t) i + c];
+    return;
+  }
   for (int c = 0; c < 6; c++) sigma[c] = 0.0;
   if (fragment[i]) return;    // fragment or not a GPD particle
   const double *Fi = F + 9 * (size_t) i;

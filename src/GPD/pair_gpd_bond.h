@@ -42,6 +42,9 @@ struct GPDSolidState {
   // Cauchy stress of the damaged law (eqs. 10, 10a), Voigt xx yy zz xy xz yz; zero for a
   // fragment. Local atoms.
   void cauchy_stress(int i, int type, double sigma[6]) const;
+  // the Cauchy stresses of the local atoms (Voigt, rows of 6) as the pair computed them with
+  // its forces, when a fix asked for them (PairGPDBond::request_cauchy_stress); else nullptr
+  const double *sigma = nullptr;
   void deformation_gradient(int i, double F9[9]) const;    // row-major 3x3
 };
 
@@ -75,6 +78,9 @@ class PairGPDBond : public Pair {
   const gpd::SolidModel &model() const { return *solid; }
   bool has_model() const { return (bool) solid; }
   GPDSolidState state() const;
+  // a fix that reads the Cauchy stresses at every step asks in its init() (after the pair's):
+  // pass 2 then keeps them, from the same evaluation of the law as the forces (GPDSolidState::sigma)
+  void request_cauchy_stress() { cauchy_wanted = true; }
 
  protected:
   gpd::SolidSettings params;
@@ -110,6 +116,10 @@ class PairGPDBond : public Pair {
   std::vector<double> row_k;            // hourglass stiffness k_ij
   std::vector<double> row_constants;    // s_i, b_i, S_i
   std::vector<double> particle_energy, particle_virial;    // per local particle, summed in order
+  // Cauchy stresses of the local atoms from pass 2 (Voigt, 6 per atom), kept only when a fix
+  // asked for them in its init(); `cauchy_ready`: computed with the current forces
+  bool cauchy_wanted = false, cauchy_ready = false;
+  std::vector<double> cauchy_local;
   std::vector<double> fcolumns, acolumns;    // F_i and A_i of local and ghost atoms as columns
   // released energy (theory §3.6, eq. 24d): the local particles whose energy the applied breaks change,
   // their energy before the breaks, and whether a particle is one of them

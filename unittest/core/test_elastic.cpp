@@ -862,3 +862,54 @@ TEST(NeoHookean, SolidModelSelectsTheLaw)
     }
   }
 }
+
+// The pair hands fix gpd/damage the Cauchy stresses of its own evaluation of the law
+// (piola_cauchy): its P must be the bits of piola(), its sigma the bits of cauchy(), and
+// sigma = P F^T / J (with the out-of-plane stretch of plane stress), for both laws, both
+// plane modes, damaged or not, in the non-linear range.
+namespace {
+template <int D> void check_piola_cauchy(gpd::ElasticLaw law, PlaneMode mode, std::mt19937 &rng)
+{
+  gpd::SolidSettings s;
+  s.law = law;
+  s.plane = mode;
+  s.h = 1.5e-3;
+  std::vector<Material> mats{rock()};
+  const gpd::TypePairTable<int> bonded(1, 1);
+  const gpd::SolidModel model(s, D, mats, std::vector<int>{-1, 0}, bonded);
+  for (int c = 0; c < 200; ++c) {
+    const Mat<D> F = random_near_identity<D>(rng, 0.05);
+    for (double g : {1.0, 0.4}) {
+      Mat<D> P1, P2;
+      double w1 = 0.0, w2 = 0.0, v[6];
+      model.piola<D>(F, 1, g, P1, w1);
+      model.piola_cauchy<D>(F, 1, g, P2, w2, v);
+      const gpd::Voigt6 sig = Eigen::Map<const gpd::Voigt6>(v);
+      EXPECT_TRUE(P1 == P2);
+      EXPECT_EQ(w1, w2);
+      EXPECT_TRUE(sig == gpd::to_voigt(model.cauchy<D>(F, 1, g)));
+      // sigma = P F^T / J as Eigen evaluates it (the stresses before the pair kept them)
+      Mat3 ref = Mat3::Zero();
+      if constexpr (D == 3) {
+        ref = P1 * F.transpose() / F.determinant();
+      } else if (mode == PlaneMode::Strain && law == gpd::ElasticLaw::StVenantKirchhoff) {
+        ref.topLeftCorner<2, 2>() = P1 * F.transpose() / F.determinant();
+        ref(2, 2) = sig[2];
+      }
+      if (D == 3 || (mode == PlaneMode::Strain && law == gpd::ElasticLaw::StVenantKirchhoff)) {
+        EXPECT_TRUE(sig == gpd::to_voigt(ref)) << "D " << D << " diff " << (sig - gpd::to_voigt(ref)).transpose();
+      }
+    }
+  }
+}
+}    // namespace
+
+TEST(Elastic, PiolaCauchyIsPiolaAndCauchy)
+{
+  std::mt19937 rng(17);
+  for (gpd::ElasticLaw law : {gpd::ElasticLaw::StVenantKirchhoff, gpd::ElasticLaw::NeoHookean}) {
+    check_piola_cauchy<3>(law, PlaneMode::Strain, rng);
+    check_piola_cauchy<2>(law, PlaneMode::Strain, rng);
+    check_piola_cauchy<2>(law, PlaneMode::Stress, rng);
+  }
+}

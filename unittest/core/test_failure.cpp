@@ -525,7 +525,7 @@ TEST(BondFailure, GaugeBoundsBondFailure)
   EXPECT_GT(failed, 1000);    // the bound was exercised
 }
 
-// The bound of fix gpd/damage's particle screen: at least the gauge, exact in 2D and for a
+// The bound of fix gpd/damage's particle screen: at least the gauge, exact (to round-off) in 2D and for a
 // stress with two equal minor principal values (the tension cut-off governs), and within the
 // spread of the principal stresses of the gauge otherwise.
 TEST(BondFailure, GaugeBoundIsAtLeastTheGauge)
@@ -539,10 +539,8 @@ TEST(BondFailure, GaugeBoundIsAtLeastTheGauge)
       for (int c = 0; c < 4000; ++c) {
         const Mat3 s = rotated_stress(rng, 10e6 * u(rng), 80e6 * u(rng), 150e6 * u(rng), dim == 2);
         const double g = gpd::failure_gauge(hb, st, s, dim), b = gpd::failure_gauge_bound(hb, st, s, dim);
-        if (dim == 2)
-          EXPECT_EQ(b, g);
-        else
-          EXPECT_GE(b, g * (1.0 - 1e-12));
+        EXPECT_GE(b, g * (1.0 - 1e-12));
+        if (dim == 2) EXPECT_NEAR(b, g, 1e-13 * (1.0 + std::fabs(g)));    // the gauge itself, to round-off
       }
     }
     // uniaxial strain in tension: the major principal stress is bounded exactly

@@ -171,6 +171,50 @@ def test_screen_3d_block_same_as_each_bond(make_lmp, dargs, push, two):
     assert_same(a, b, min_breaks=50)
 
 
+def scene_2d_slow(dargs):
+    """The 40 x 12 bar pulled quasi-statically: its end columns move apart at constant speed,
+    so the stress crosses the strength by a small step at every step (the elastic wave
+    crosses the bar about 40 times before the first break). The steps before the breaks, and
+    between them, are those the quick whole-rank test (nothing near failure anywhere) may
+    skip; a test too generous by even a part in a hundred would delay a break by a step."""
+    n = (40, 12)
+    length = (n[0] - 1) * DX
+    rate = 1e6 / E_MOD / 250e-6        # sigma_t = 1 MPa reached after about 250 us
+    v = 0.5 * rate * length
+    text = gpdtest.plugin_header() + f"""units si
+dimension 2
+boundary s s p
+atom_style atomic
+atom_modify map array
+lattice sq {DX!r}
+region box block 0 {n[0] - 1} 0 {n[1] - 1} -0.5 0.5
+create_box 1 box
+create_atoms 1 box
+mass * {RHO * DX ** 2!r}
+pair_style gpd/bond {H!r}
+pair_coeff * * {gpdtest.ROCK_FILE} granite
+timestep {time_step(2)!r}
+region rlo block INF {2.5 * DX!r} INF INF INF INF units box
+region rhi block {length - 2.5 * DX!r} INF INF INF INF INF units box
+group lo region rlo
+group hi region rhi
+group ends union lo hi
+velocity all ramp vx {-v!r} {v!r} x 0.0 {length!r} units box
+fix nve all nve
+fix d all gpd/damage sigma_t 1e6 {dargs}
+fix hold ends setforce 0.0 0.0 0.0
+"""
+    return text
+
+
+@pytest.mark.parametrize("dargs", ["law brittle", "law brittle weibull 6 12345", "law softening G_f 0.5"])
+def test_screen_2d_slow_pull_same_as_each_bond(make_lmp, dargs):
+    nsteps = 6000
+    a, b = run_both(make_lmp, scene_2d_slow(dargs), 2, nsteps)
+    print(f"2D slow pull {dargs}: broken (tension, shear, flaw) {a['counts']}")
+    assert_same(a, b, min_breaks=20)
+
+
 def test_error_screen_value(make_lmp):
     gpdtest.expect_error(make_lmp, gpdtest.block_input(2, (6, 6), gpdtest.ROCK_FILE, material="granite")
                          + "fix d all gpd/damage screen maybe\n", r"screen must be yes or no \(got 'maybe'\)")
@@ -230,3 +274,44 @@ write_dump all custom final.dump id xu y vx vy f_d c_nb modify sort id format fl
     assert np.array_equal(d2y, d2n), "screen yes and no differ on 2 ranks"
     assert c1y == c2y
     assert np.array_equal(d1y[:, 5:7], d2y[:, 5:7]), "damage or intact-bond counts differ between 1 and 2 ranks"
+
+
+@pytest.mark.parametrize("dim,extra", [(2, "plane strain"), (2, "plane stress law neohookean"), (3, ""),
+                                       (3, "law neohookean")])
+def test_stresses_read_from_the_pair_are_the_law_s(make_lmp, dim, extra):
+    """fix gpd/damage reads the Cauchy stresses the pair kept from its own evaluation of the law
+    (pass 2); compute gpd/atom gives them too. Without the fix the compute evaluates the law
+    itself from F: the two must be the same bits, on a block twisted and stretched well into
+    the non-linear range (strain 1 %: the strength is raised so that nothing breaks)."""
+    n = (9, 7) if dim == 2 else (6, 5, 4)
+    lattice = "sq" if dim == 2 else "sc"
+    zr = "-0.5 0.5" if dim == 2 else f"0 {n[2] - 1}"
+    results = []
+    for with_fix in (False, True):
+        lmp = make_lmp()
+        lmp.commands_string(gpdtest.plugin_header() + f"""units si
+dimension {dim}
+boundary s s {'p' if dim == 2 else 's'}
+atom_style atomic
+atom_modify map array
+lattice {lattice} {DX!r}
+region box block 0 {n[0] - 1} 0 {n[1] - 1} {zr}
+create_box 1 box
+create_atoms 1 box
+mass * {RHO * DX ** dim!r}
+pair_style gpd/bond {H!r} {extra}
+pair_coeff * * {gpdtest.ROCK_FILE} granite
+timestep {0.5 * time_step(dim)!r}
+fix nve all nve
+{'fix d all gpd/damage sigma_c 1e12 sigma_t 1e11' if with_fix else ''}
+compute s all gpd/atom sxx syy szz sxy sxz syz
+run 0 post no
+variable ux atom 0.01*x+0.004*y
+variable uy atom -0.006*x+0.003*y
+displace_atoms all move v_ux v_uy 0 units box
+run 5 post no
+""")
+        ids, order = gpdtest.sorted_ids(lmp)
+        results.append(np.array(lmp.numpy.extract_compute("s", LMP_STYLE_ATOM, 2))[:len(ids)][order].copy())
+    assert np.abs(results[0]).max() > 1e8      # non-linear range: 1 % strain of granite
+    assert np.array_equal(results[0], results[1]), "the pair's stresses differ from the law's"

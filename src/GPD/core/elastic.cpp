@@ -43,28 +43,17 @@ double p_wave_speed(const Material &m, int dim, PlaneMode mode)
 template <> Mat3 svk_cauchy<3>(const Mat3 &F, const ElasticConstants &c, double g)
 {
   Mat3 P;
-  double w;
-  svk_piola<3>(F, c, P, w, g);
-  return P * F.transpose() / F.determinant();
+  double w, sigma[6];
+  svk_piola_cauchy<3>(F, c, g, P, w, sigma);
+  return from_voigt(Eigen::Map<const Voigt6>(sigma));
 }
 
 template <> Mat3 svk_cauchy<2>(const Mat<2> &F, const ElasticConstants &c, double g)
 {
-  const Mat<2> E = 0.5 * (F.transpose() * F - Mat<2>::Identity());
-  Mat<2> S;
-  double w, S33;
-  svk_second_piola<2>(E, c, g, S, w, S33);
-  double F33 = 1.0;
-  if (c.mode == PlaneMode::Stress) {
-    // S33 = 0 of the undamaged law; the in-plane law with lambda* already accounts for it
-    const double E33 = -c.lambda3d / (c.lambda3d + 2.0 * c.mu) * E.trace();
-    F33 = std::sqrt(1.0 + 2.0 * E33);
-  }
-  const double J = F.determinant() * F33;
-  Mat3 sigma = Mat3::Zero();
-  sigma.topLeftCorner<2, 2>() = F * S * F.transpose() / J;
-  sigma(2, 2) = F33 * S33 * F33 / J;
-  return sigma;
+  Mat<2> P;
+  double w, sigma[6];
+  svk_piola_cauchy<2>(F, c, g, P, w, sigma);
+  return from_voigt(Eigen::Map<const Voigt6>(sigma));
 }
 
 // ---- compressible neo-Hookean (theory eqs. 10d-10f) ----------------------------------
@@ -174,23 +163,45 @@ bool neohookean_piola<2>(const Mat<2> &F, const ElasticConstants &c, Mat<2> &P, 
   return ok;
 }
 
+template <>
+bool neohookean_piola_cauchy<3>(const Mat3 &F, const ElasticConstants &c, double g, Mat3 &P, double &energy_density,
+                                double sigma[6])
+{
+  const bool ok = neohookean_piola3(F, c.lambda3d, c.mu, g, P, energy_density);
+  Eigen::Map<Voigt6> out(sigma);
+  out = to_voigt(P * F.transpose() / F.determinant());
+  return ok;
+}
+
+template <>
+bool neohookean_piola_cauchy<2>(const Mat<2> &F, const ElasticConstants &c, double g, Mat<2> &P,
+                                double &energy_density, double sigma[6])
+{
+  const Mat3 F3 = embed_neohookean(F, c, g);
+  Mat3 P3;
+  const bool ok = neohookean_piola3(F3, c.lambda3d, c.mu, g, P3, energy_density);
+  P = P3.topLeftCorner<2, 2>();
+  Mat3 s = P3 * F3.transpose() / F3.determinant();
+  if (c.mode == PlaneMode::Stress) s(2, 2) = 0.0;    // P33 = 0 up to the root tolerance
+  Eigen::Map<Voigt6> out(sigma);
+  out = to_voigt(s);
+  return ok;
+}
+
 template <> Mat3 neohookean_cauchy<3>(const Mat3 &F, const ElasticConstants &c, double g)
 {
   Mat3 P;
-  double w;
-  neohookean_piola3(F, c.lambda3d, c.mu, g, P, w);
-  return P * F.transpose() / F.determinant();
+  double w, sigma[6];
+  neohookean_piola_cauchy<3>(F, c, g, P, w, sigma);
+  return from_voigt(Eigen::Map<const Voigt6>(sigma));
 }
 
 template <> Mat3 neohookean_cauchy<2>(const Mat<2> &F, const ElasticConstants &c, double g)
 {
-  const Mat3 F3 = embed_neohookean(F, c, g);
-  Mat3 P;
-  double w;
-  neohookean_piola3(F3, c.lambda3d, c.mu, g, P, w);
-  Mat3 sigma = P * F3.transpose() / F3.determinant();
-  if (c.mode == PlaneMode::Stress) sigma(2, 2) = 0.0;    // P33 = 0 up to the root tolerance
-  return sigma;
+  Mat<2> P;
+  double w, sigma[6];
+  neohookean_piola_cauchy<2>(F, c, g, P, w, sigma);
+  return from_voigt(Eigen::Map<const Voigt6>(sigma));
 }
 
 }    // namespace gpd

@@ -12,6 +12,7 @@
 #include "material.h"
 #include "types.h"
 
+#include <cmath>
 #include <string>
 
 namespace gpd {
@@ -71,8 +72,48 @@ inline void svk_piola(const Mat<D> &F, const ElasticConstants &c, Mat<D> &P, dou
   P = F * S;
 }
 
-// Full 3x3 Cauchy stress of a particle with deformation gradient F (D x D).
+// Full 3x3 Cauchy stress of a particle with deformation gradient F (D x D), symmetric (the
+// Voigt components of svk_piola_cauchy).
 template <int D> Mat3 svk_cauchy(const Mat<D> &F, const ElasticConstants &c, double g = 1.0);
+// svk_piola and svk_cauchy in one evaluation of the strain and stress: P, the energy density
+// and sigma = P F^T / J in Voigt order (xx yy zz xy xz yz, each shear the mean of its two
+// entries). Written out in 2D so that the pair can keep the stresses for fix gpd/damage at
+// little cost; the same bits as Eigen's P * F^T / J followed by to_voigt (svk_cauchy is this
+// function; the test checks the bits).
+template <int D>
+inline void svk_piola_cauchy(const Mat<D> &F, const ElasticConstants &c, double g, Mat<D> &P, double &energy_density,
+                             double sigma[6])
+{
+  const Mat<D> E = 0.5 * (F.transpose() * F - Mat<D>::Identity());
+  Mat<D> S;
+  double S33;
+  svk_second_piola<D>(E, c, g, S, energy_density, S33);
+  P = F * S;
+  if constexpr (D == 3) {
+    const Mat3 s = P * F.transpose() / F.determinant();
+    sigma[0] = s(0, 0);
+    sigma[1] = s(1, 1);
+    sigma[2] = s(2, 2);
+    sigma[3] = 0.5 * (s(0, 1) + s(1, 0));
+    sigma[4] = 0.5 * (s(0, 2) + s(2, 0));
+    sigma[5] = 0.5 * (s(1, 2) + s(2, 1));
+  } else {
+    // (P F^T)_ab = P_a0 F_b0 + P_a1 F_b1, as Eigen sums a 2 x 2 product
+    auto pft = [&](int a, int b) { return P(a, 0) * F(b, 0) + P(a, 1) * F(b, 1); };
+    double F33 = 1.0;
+    if (c.mode == PlaneMode::Stress) {
+      // S33 = 0 of the undamaged law; the in-plane law with lambda* already accounts for it
+      const double E33 = -c.lambda3d / (c.lambda3d + 2.0 * c.mu) * E.trace();
+      F33 = std::sqrt(1.0 + 2.0 * E33);
+    }
+    const double J = F.determinant() * F33;
+    sigma[0] = pft(0, 0) / J;
+    sigma[1] = pft(1, 1) / J;
+    sigma[2] = F33 * S33 * F33 / J;
+    sigma[3] = 0.5 * (pft(0, 1) / J + pft(1, 0) / J);
+    sigma[4] = sigma[5] = 0.0;
+  }
+}
 
 // ---- compressible neo-Hookean (theory eqs. 10d-10f) ----------------------------------
 //
@@ -95,6 +136,11 @@ bool neohookean_piola(const Mat<D> &F, const ElasticConstants &c, Mat<D> &P, dou
 
 // Full 3x3 Cauchy stress sigma = P F^T / J of the neo-Hookean law (NaN if J <= 0).
 template <int D> Mat3 neohookean_cauchy(const Mat<D> &F, const ElasticConstants &c, double g = 1.0);
+// neohookean_piola and neohookean_cauchy in one evaluation, sigma in Voigt order (the same
+// bits as each: neohookean_cauchy is this function). Returns false as neohookean_piola does.
+template <int D>
+bool neohookean_piola_cauchy(const Mat<D> &F, const ElasticConstants &c, double g, Mat<D> &P,
+                             double &energy_density, double sigma[6]);
 
 }    // namespace gpd
 

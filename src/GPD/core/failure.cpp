@@ -99,46 +99,54 @@ PlaneFailure bond_failure(const HoekBrown &hb, double sigma_t, double lambda, co
   return best;
 }
 
-// The gauge of a stress with major and minor principal stresses s_max >= s_min (tension
-// positive): the criterion involves only these two.
-static double gauge_of_extremes(const HoekBrown &hb, double sigma_t, double s_max, double s_min)
+GaugeConstants gauge_constants(const HoekBrown &hb, double sigma_t)
 {
-  double gauge = s_max > 0.0 ? s_max / sigma_t : 0.0;    // tension cut-off
-  const double s1 = -s_min, s3 = -s_max;                 // compression positive
-  const double diff = s1 - s3;
-  if (diff <= 0.0 && s3 >= 0.0) return gauge;             // inside for every t
-  // Hoek-Brown: sigma / t on the envelope, diff / t = sigma_c (m_b s3 / (t sigma_c) + s)^a.
-  // q(t) = diff / t - sigma_c (...)^a is positive (outside) for small t and negative for
-  // large t; the root is the gauge of the envelope (a closed form for a = 1/2).
+  GaugeConstants k;
+  k.hb = hb;
+  k.unbounded = !(hb.s > 0.0);
+  k.closed_form = hb.a == 0.5;
+  k.inv_sigma_t = 1.0 / sigma_t;
+  k.A = hb.s * hb.sigma_c * hb.sigma_c;
+  k.inv_2A = 1.0 / (2.0 * k.A);
+  k.inv_tip = 1.0 / hb.tensile_limit();
+  return k;
+}
+
+// any a: the root of q(t) = diff / t - sigma_c (m_b s3 / (t sigma_c) + s)^a, positive
+// (outside) for small t and negative for large t, by bisection
+double gauge_of_extremes_general(const GaugeConstants &k, double s_max, double s_min)
+{
+  const HoekBrown &hb = k.hb;
+  const double gauge = s_max > 0.0 ? s_max * k.inv_sigma_t : 0.0;
+  const double s3 = -s_max, diff = s_max - s_min;
+  if (diff <= 0.0 && s3 >= 0.0) return gauge;
   const double sc = hb.sigma_c, m = hb.m_b;
-  double t_hb;
-  if (hb.a == 0.5) {
-    const double A = hb.s * sc * sc, B = m * sc * s3, C = -diff * diff;
-    t_hb = (-B + std::sqrt(B * B - 4.0 * A * C)) / (2.0 * A);
-  } else {
-    auto outside = [&](double t) {
-      const double base = m * s3 / (t * sc) + hb.s;
-      return base <= 0.0 || diff / t > sc * std::pow(base, hb.a);
-    };
-    double lo = 0.0, hi = 1.0;
-    while (outside(hi)) hi *= 2.0;
-    for (int it = 0; it < 100 && hi - lo > 1e-15 * hi; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      if (outside(mid))
-        lo = mid;
-      else
-        hi = mid;
-    }
-    t_hb = hi;
+  auto outside = [&](double t) {
+    const double base = m * s3 / (t * sc) + hb.s;
+    return base <= 0.0 || diff / t > sc * std::pow(base, hb.a);
+  };
+  double lo = 0.0, hi = 1.0;
+  while (outside(hi)) hi *= 2.0;
+  for (int it = 0; it < 100 && hi - lo > 1e-15 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (outside(mid))
+      lo = mid;
+    else
+      hi = mid;
   }
-  // beyond the tip (base <= 0) the state is outside too: the tip scaling bounds the gauge
-  if (s3 < 0.0) t_hb = std::max(t_hb, -s3 / hb.tensile_limit());
-  return std::max(gauge, t_hb);
+  double t = hi;
+  if (s3 < 0.0) t = std::max(t, -s3 * k.inv_tip);
+  return std::max(gauge, t);
 }
 
 double failure_gauge(const HoekBrown &hb, double sigma_t, const Mat3 &sigma, int dim)
 {
-  if (!(hb.s > 0.0)) return std::numeric_limits<double>::infinity();
+  return failure_gauge(gauge_constants(hb, sigma_t), sigma, dim);
+}
+
+double failure_gauge(const GaugeConstants &k, const Mat3 &sigma, int dim)
+{
+  if (k.unbounded) return std::numeric_limits<double>::infinity();
   double s_max, s_min;
   if (dim == 2) {
     const double c = 0.5 * (sigma(0, 0) + sigma(1, 1));
@@ -151,17 +159,13 @@ double failure_gauge(const HoekBrown &hb, double sigma_t, const Mat3 &sigma, int
     s_min = es.eigenvalues()(0);
     s_max = es.eigenvalues()(2);
   }
-  return gauge_of_extremes(hb, sigma_t, s_max, s_min);
+  return gauge_of_extremes(k, s_max, s_min);
 }
 
 double failure_gauge_bound(const HoekBrown &hb, double sigma_t, const Mat3 &sigma, int dim)
 {
-  if (dim == 2) return failure_gauge(hb, sigma_t, sigma, dim);
-  if (!(hb.s > 0.0)) return std::numeric_limits<double>::infinity();
-  // every eigenvalue d of a deviator s has d^2 <= 2/3 |s|^2 (the others sum to -d)
-  const double p = sigma.trace() / 3.0;
-  const double r = std::sqrt(2.0 / 3.0 * (sigma - p * Mat3::Identity()).squaredNorm());
-  return gauge_of_extremes(hb, sigma_t, p + r, p - r);
+  const Voigt6 v = to_voigt(sigma);
+  return failure_gauge_bound(gauge_constants(hb, sigma_t), v.data(), dim);
 }
 
 }    // namespace gpd

@@ -10,6 +10,8 @@
 #include "hoek_brown.h"
 #include "types.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace gpd {
@@ -60,11 +62,54 @@ PlaneFailure bond_failure(const HoekBrown &hb, double sigma_t, double lambda, co
 // Infinite when s = 0 (the origin is on the envelope: nothing can be skipped).
 double failure_gauge(const HoekBrown &hb, double sigma_t, const Mat3 &sigma, int dim);
 
-// An upper bound of failure_gauge without an eigen solver: in 3D the gauge of the extreme
-// principal stresses p +- sqrt(2/3) |dev sigma| (p the mean stress), which bound the true
-// ones; the gauge grows with the major and falls with the minor principal stress, and the
-// criterion involves only these two. In 2D the gauge itself (it needs no eigen solver).
+// The gauge of a stress with major and minor principal stresses s_max >= s_min (tension
+// positive): the criterion involves only these two. GaugeConstants holds what does not
+// depend on the stress (reciprocals, the closed form's coefficients for a = 1/2), made once
+// per strength for the screen of every particle at every step.
+struct GaugeConstants {
+  HoekBrown hb;
+  bool unbounded = false;      // s <= 0: the origin is on the envelope (gauge infinite)
+  bool closed_form = false;    // a = 1/2: the envelope's gauge is a root of a quadratic
+  double inv_sigma_t = 0.0, A = 0.0, inv_2A = 0.0, inv_tip = 0.0;
+};
+GaugeConstants gauge_constants(const HoekBrown &hb, double sigma_t);
+double gauge_of_extremes_general(const GaugeConstants &k, double s_max, double s_min);
+
+inline double gauge_of_extremes(const GaugeConstants &k, double s_max, double s_min)
+{
+  if (k.unbounded) return std::numeric_limits<double>::infinity();
+  if (!k.closed_form) return gauge_of_extremes_general(k, s_max, s_min);
+  const double gauge = s_max > 0.0 ? s_max * k.inv_sigma_t : 0.0;    // tension cut-off
+  const double s3 = -s_max, diff = s_max - s_min;                        // compression positive
+  if (diff <= 0.0 && s3 >= 0.0) return gauge;                            // inside for every t
+  // Hoek-Brown, a = 1/2: diff^2 = s sigma_c^2 t^2 + m_b sigma_c s3 t, the positive root
+  const double B = k.hb.m_b * k.hb.sigma_c * s3;
+  double t = (-B + std::sqrt(B * B + 4.0 * k.A * diff * diff)) * k.inv_2A;
+  // beyond the tip (base <= 0) the state is outside too: the tip scaling bounds the gauge
+  if (s3 < 0.0) t = std::max(t, -s3 * k.inv_tip);
+  return std::max(gauge, t);
+}
+
+// An upper bound of failure_gauge without an eigen solver, from the Voigt components (xx yy
+// zz xy xz yz): in 3D the gauge of the extreme principal stresses p +- sqrt(2/3) |dev sigma|
+// (p the mean stress), which bound the true ones; the gauge grows with the major and falls
+// with the minor principal stress, and the criterion involves only these two. In 2D the
+// gauge itself (the in-plane principal stresses need no eigen solver).
+inline double failure_gauge_bound(const GaugeConstants &k, const double *v, int dim)
+{
+  if (dim == 2) {
+    const double c = 0.5 * (v[0] + v[1]), h = 0.5 * (v[0] - v[1]);
+    const double r = std::sqrt(h * h + v[3] * v[3]);
+    return gauge_of_extremes(k, c + r, c - r);
+  }
+  const double p = (v[0] + v[1] + v[2]) / 3.0;
+  const double d0 = v[0] - p, d1 = v[1] - p, d2 = v[2] - p;
+  const double dev_sq = d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * (v[3] * v[3] + v[4] * v[4] + v[5] * v[5]);
+  const double r = std::sqrt(2.0 / 3.0 * dev_sq);
+  return gauge_of_extremes(k, p + r, p - r);
+}
 double failure_gauge_bound(const HoekBrown &hb, double sigma_t, const Mat3 &sigma, int dim);
+double failure_gauge(const GaugeConstants &k, const Mat3 &sigma, int dim);
 
 // The largest of n gauges (or bounds); infinite if one is NaN (a NaN bounds nothing).
 inline double largest_gauge(const double *g, int n)

@@ -101,6 +101,22 @@ class SolidModel {
       energy_density = 0.0;
     }
   }
+  // piola() and cauchy() of one particle in one evaluation of its law, sigma in Voigt order,
+  // with the same bits as each (for a pair that hands its stresses to fix gpd/damage).
+  template <int D>
+  void piola_cauchy(const Mat<D> &F, int type, double g, Mat<D> &P, double &energy_density, double sigma[6]) const
+  {
+    if (s_.law == ElasticLaw::StVenantKirchhoff) {
+      svk_piola_cauchy<D>(F, elastic_[type_material_[type]], g, P, energy_density, sigma);
+    } else if (!(F.determinant() > 0.0)) {
+      P.setZero();
+      energy_density = 0.0;
+      for (int k = 0; k < 6; ++k) sigma[k] = 0.0;
+    } else if (!neohookean_piola_cauchy<D>(F, elastic_[type_material_[type]], g, P, energy_density, sigma)) {
+      P.setZero();
+      energy_density = 0.0;
+    }
+  }
   // Full 3x3 Cauchy stress (eq. 10); zero for an inverted particle of the neo-Hookean law.
   template <int D> Mat3 cauchy(const Mat<D> &F, int type, double g) const
   {
