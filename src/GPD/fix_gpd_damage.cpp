@@ -476,7 +476,7 @@ void FixGPDDamage::end_of_step()
    lambda_ij >= lambda_min_i (eq. 22e). With B the largest gauge bound of these particles on
    all ranks, no bond can fail if B < 2 margin lambda_min_i - b_i for every particle i (a
    particle with bonds to another type: never). One pass over the local atoms with the pair's
-   stresses and one reduction; no ghost stresses, no gauges (the step then breaks nothing,
+   stresses and one reduction (collective: every rank makes it); no ghost stresses, no gauges (the step then breaks nothing,
    exactly as the full test would find).
 ------------------------------------------------------------------------- */
 
@@ -487,7 +487,7 @@ double FixGPDDamage::gauge_bound(int ti, const double *voigt) const
   return pair->model().has_material(ti) ? gpd::failure_gauge_bound(gauge_terms[ti], voigt, domain->dimension) : 0.0;
 }
 
-bool FixGPDDamage::quiet_step(const double *sigma_local)
+bool FixGPDDamage::quiet_step(const GPDSolidState &solid)
 {
   const double inf = std::numeric_limits<double>::infinity();
   const int nlocal = atom->nlocal;
@@ -498,7 +498,10 @@ bool FixGPDDamage::quiet_step(const double *sigma_local)
   for (int i = 0; i < nlocal; i++) {
     const int ti = type[i];
     if (!(mask[i] & groupbit) || !model.has_material(ti)) continue;
-    const double b = gauge_bound(ti, sigma_local + 6 * (size_t) i);
+    double own[6];
+    const double *sv = solid.sigma ? solid.sigma + 6 * (size_t) i : own;
+    if (!solid.sigma) solid.cauchy_stress(i, ti, own);    // the pair did not keep them
+    const double b = gauge_bound(ti, sv);
     const double lam = 2.0 * SCREEN_MARGIN * lambda_min[i];
     // room of particle i, less a round-off allowance (a NaN bound leaves none; no bonds: all)
     const double room = mixed[i] != 0.0 ? -inf
@@ -523,7 +526,7 @@ void FixGPDDamage::evaluate()
   const int nall = nlocal + atom->nghost;
   const int dim = domain->dimension;
   const bool by_particle = screen && lambda_ready;
-  if (by_particle && !smooth && solid.sigma && quiet_step(solid.sigma)) {
+  if (by_particle && !smooth && quiet_step(solid)) {
     bonds->commit_breaks();
     return;
   }

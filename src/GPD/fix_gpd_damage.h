@@ -103,7 +103,7 @@ class FixGPDDamage : public Fix {
   void evaluate();
   void update_damage();
   void screen_bounds();
-  bool quiet_step(const double *sigma_local);
+  bool quiet_step(const struct GPDSolidState &solid);
   double gauge_bound(int type, const double *voigt) const;
   void set_face_normal(const struct GPDSolidState &solid, int i, int j, size_t slot, const gpd::Vec3 &m);
   double automatic_cone();
