@@ -476,8 +476,8 @@ void FixGPDDamage::end_of_step()
    lambda_ij >= lambda_min_i (eq. 22e). With B the largest gauge bound of these particles on
    all ranks, no bond can fail if B < 2 margin lambda_min_i - b_i for every particle i (a
    particle with bonds to another type: never). One pass over the local atoms with the pair's
-   stresses and one reduction (collective: every rank makes it); no ghost stresses, no gauges (the step then breaks nothing,
-   exactly as the full test would find).
+   stresses and one reduction (collective: every rank makes it); no ghost stresses, no gauges
+   (the step then breaks nothing, exactly as the full test would find).
 ------------------------------------------------------------------------- */
 
 // an upper bound of the gauge of a particle of this type with the Cauchy stress `voigt` (0

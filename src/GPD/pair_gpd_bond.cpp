@@ -1150,6 +1150,6 @@ double PairGPDBond::memory_usage()
   bytes += (double) (row_g.capacity() + row_X.capacity() + row_k.capacity() + row_constants.capacity()) * sizeof(double);
   bytes += (double) (particle_energy.capacity() + particle_virial.capacity() + energy_before.capacity()) * sizeof(double);
   bytes += (double) (break_atoms.capacity() + release_set.capacity()) * sizeof(int) + (double) in_release.capacity();
-  bytes += (double) (fcolumns.capacity() + acolumns.capacity()) * sizeof(double);
+  bytes += (double) (fcolumns.capacity() + acolumns.capacity() + cauchy_local.capacity()) * sizeof(double);
   return bytes;
 }
