@@ -476,8 +476,11 @@ void FixGPDDamage::end_of_step()
    lambda_ij >= lambda_min_i (eq. 22e). With B the largest gauge bound of these particles on
    all ranks, no bond can fail if B < 2 margin lambda_min_i - b_i for every particle i (a
    particle with bonds to another type: never). One pass over the local atoms with the pair's
-   stresses and one reduction (collective: every rank makes it); no ghost stresses, no gauges
-   (the step then breaks nothing, exactly as the full test would find).
+   stresses and one reduction (collective: every rank makes it); no ghost stresses, no gauges,
+   no averaged stresses (the step then breaks nothing, exactly as the full test would find).
+   With smooth yes the gauge is convex and positively homogeneous, so that of an average with
+   positive weights (eq. 21a) is at most the largest gauge averaged: B bounds every averaged
+   stress, and the test becomes B < margin lambda_min,i.
 ------------------------------------------------------------------------- */
 
 // an upper bound of the gauge of a particle of this type with the Cauchy stress `voigt` (0
@@ -497,17 +500,23 @@ bool FixGPDDamage::quiet_step(const GPDSolidState &solid)
   double mine[2] = {0.0, -inf}, all[2];    // largest bound, minus the smallest room
   for (int i = 0; i < nlocal; i++) {
     const int ti = type[i];
-    if (!(mask[i] & groupbit) || !model.has_material(ti)) continue;
+    const bool tested = (mask[i] & groupbit) && model.has_material(ti);
+    // smooth yes: a bond is judged by averages (positive weights) of the stresses of
+    // particles with material, in the group or not, whose gauges are at most B: the room of
+    // particle i is then 2 margin lambda_min,i - B, i.e. B < margin lambda_min,i
+    if (!tested && !(smooth && model.has_material(ti))) continue;
     double own[6];
     const double *sv = solid.sigma ? solid.sigma + 6 * (size_t) i : own;
     if (!solid.sigma) solid.cauchy_stress(i, ti, own);    // the pair did not keep them
     const double b = gauge_bound(ti, sv);
-    const double lam = 2.0 * SCREEN_MARGIN * lambda_min[i];
+    if (!(b <= mine[0])) mine[0] = b > mine[0] ? b : inf;
+    if (!tested) continue;
+    const double lam = (smooth ? 1.0 : 2.0) * SCREEN_MARGIN * lambda_min[i];
+    const double b_own = smooth ? 0.0 : b;
     // room of particle i, less a round-off allowance (a NaN bound leaves none; no bonds: all)
     const double room = mixed[i] != 0.0 ? -inf
         : std::isinf(lam)               ? inf
-                                        : lam - b - 1e-12 * (std::fabs(lam) + std::fabs(b));
-    if (!(b <= mine[0])) mine[0] = b > mine[0] ? b : inf;
+                                        : lam - b_own - 1e-12 * (std::fabs(lam) + std::fabs(b));
     if (!(-room <= mine[1])) mine[1] = -room > mine[1] ? -room : inf;
   }
   MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_MAX, world);
@@ -526,7 +535,7 @@ void FixGPDDamage::evaluate()
   const int nall = nlocal + atom->nghost;
   const int dim = domain->dimension;
   const bool by_particle = screen && lambda_ready;
-  if (by_particle && !smooth && quiet_step(solid)) {
+  if (by_particle && quiet_step(solid)) {
     bonds->commit_breaks();
     return;
   }

@@ -207,7 +207,8 @@ fix hold ends setforce 0.0 0.0 0.0
     return text
 
 
-@pytest.mark.parametrize("dargs", ["law brittle", "law brittle weibull 6 12345", "law softening G_f 0.5"])
+@pytest.mark.parametrize("dargs", ["law brittle", "law brittle weibull 6 12345", "law softening G_f 0.5",
+                                   "law brittle smooth yes"])
 def test_screen_2d_slow_pull_same_as_each_bond(make_lmp, dargs):
     nsteps = 6000
     a, b = run_both(make_lmp, scene_2d_slow(dargs), 2, nsteps)
