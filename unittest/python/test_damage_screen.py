@@ -43,6 +43,21 @@ def ramp_speed(sigma, dim, overload):
     return overload * sigma / (RHO * gpdtest.p_wave_speed(RHO, E_MOD, NU, dim, "strain"))
 
 
+def bar_2d(n, types):
+    """The head of a 2D input: an n[0] x n[1] granite-density bar on a square lattice."""
+    return gpdtest.plugin_header() + f"""units si
+dimension 2
+boundary s s p
+atom_style atomic
+atom_modify map array
+lattice sq {DX!r}
+region box block 0 {n[0] - 1} 0 {n[1] - 1} -0.5 0.5
+create_box {types} box
+create_atoms 1 box
+mass * {RHO * DX ** 2!r}
+"""
+
+
 def scene_2d(dargs, two_materials=False):
     """A 40 x 12 bar pulled along x.  Two materials: granite below, gypsum above, with their
     own strengths; the strain along the interface is shared, so granite next to it carries
@@ -57,17 +72,7 @@ def scene_2d(dargs, two_materials=False):
         v = ramp_speed(1e6, 2, 2.0)
         damage = f"fix d all gpd/damage sigma_t 1e6 flaw 0.0185 0.0035 0.0215 0.0075 {dargs}"
         types, mats = 1, "granite"
-    text = gpdtest.plugin_header() + f"""units si
-dimension 2
-boundary s s p
-atom_style atomic
-atom_modify map array
-lattice sq {DX!r}
-region box block 0 {n[0] - 1} 0 {n[1] - 1} -0.5 0.5
-create_box {types} box
-create_atoms 1 box
-mass * {RHO * DX ** 2!r}
-"""
+    text = bar_2d(n, types)
     if two_materials:
         text += (f"region upper block INF INF {5.5 * DX!r} INF INF INF units box\nset region upper type 2\n"
                  f"mass 2 {RHO_GYPSUM * DX ** 2!r}\n")
@@ -176,22 +181,13 @@ def scene_2d_slow(dargs):
     so the stress crosses the strength by a small step at every step (the elastic wave
     crosses the bar about 40 times before the first break). The steps before the breaks, and
     between them, are those the quick whole-rank test (nothing near failure anywhere) may
-    skip; a test too generous by even a part in a hundred would delay a break by a step."""
+    skip: a test 5 % too generous delays breaks and fails here (checked; 0.2 % does not, as
+    the bonds' plane criterion sits a little inside the gauge bound the test uses)."""
     n = (40, 12)
     length = (n[0] - 1) * DX
     rate = 1e6 / E_MOD / 250e-6        # sigma_t = 1 MPa reached after about 250 us
     v = 0.5 * rate * length
-    text = gpdtest.plugin_header() + f"""units si
-dimension 2
-boundary s s p
-atom_style atomic
-atom_modify map array
-lattice sq {DX!r}
-region box block 0 {n[0] - 1} 0 {n[1] - 1} -0.5 0.5
-create_box 1 box
-create_atoms 1 box
-mass * {RHO * DX ** 2!r}
-pair_style gpd/bond {H!r}
+    text = bar_2d(n, 1) + f"""pair_style gpd/bond {H!r}
 pair_coeff * * {gpdtest.ROCK_FILE} granite
 timestep {time_step(2)!r}
 region rlo block INF {2.5 * DX!r} INF INF INF INF units box
