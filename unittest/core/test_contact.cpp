@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 
 using namespace gpd;
 
@@ -242,6 +244,54 @@ TEST(BodyContact, SurfaceNormalOfALatticeBlock)
   EXPECT_NEAR((c.a - Vec<2>(-1.0, -1.0).normalized()).norm(), 0.0, 1e-15);
   EXPECT_GT(c.sharpness, point(5, 0).sharpness);
   EXPECT_FALSE(point(5, 3).defined());
+}
+
+// two bodies stacked on each other at the lattice spacing: a specimen on a loading platen of
+// its width (edges stacked), and a thin plate (two rows) on a wider body. Next to the stacked
+// edges the normals tilt in mirror image, and their sharpness differs only by round-off or the
+// strain of one body; the plate's particle next to its corner is about as sharp (0.562) as the
+// face below it (0.568). No pair across the interface may see an overlap: the normal of one
+// tilted side measured 0.89 d across the other, the corner's 0.71 d (a platen then kicked a
+// specimen at rest off at hundreds of m/s). Symmetric in i, j.
+TEST(BodyContact, StackedBodiesHaveNoOverlap)
+{
+  struct Stack {
+    int lower_x1, lower_rows, upper_x0, upper_x1, upper_rows;
+  };
+  for (const Stack &b : {Stack{12, 3, 0, 12, 6}, Stack{12, 6, 0, 12, 3}, Stack{12, 3, 0, 12, 3},
+                         Stack{12, 4, 3, 8, 2}})
+    for (double strain : {0.0, 1e-12, 1e-4, -1e-3}) {
+      // the upper body (rows y >= 0) stretched sideways by `strain`
+      auto position = [strain](int x, int y) { return Vec<2>(y >= 0 ? x * (1.0 + strain) : x, y); };
+      auto point = [&](int px, int py) {
+        const bool upper = py >= 0;
+        SurfaceNormal<2> s;
+        for (int x = upper ? b.upper_x0 : 0; x <= (upper ? b.upper_x1 : b.lower_x1); ++x)
+          for (int y = upper ? 0 : -b.lower_rows; y < (upper ? b.upper_rows : 0); ++y) {
+            const double reference = Vec<2>(px - x, py - y).norm();    // the bonds of the lattice
+            if (reference > 0.0 && reference < 3.0) s.add(position(px, py) - position(x, y));
+          }
+        return s.point();
+      };
+      double min_gap = 1e300;
+      int touching = 0;
+      for (int xi = 0; xi <= b.lower_x1; ++xi)
+        for (int xj = b.upper_x0; xj <= b.upper_x1; ++xj) {
+          const Vec<2> r = position(xj, 0) - position(xi, -1);    // lower row to upper row
+          const auto g = body_contact_geometry<2>(point(xi, -1), point(xj, 0), r);
+          const auto h = body_contact_geometry<2>(point(xj, 0), point(xi, -1), Vec<2>(-r));
+          EXPECT_NEAR((g.n + h.n).norm(), 0.0, 1e-15);
+          EXPECT_NEAR(g.gap, h.gap, 1e-15);
+          if (g.gap < 1.0 + 1e-3 && g.lateral < 0.75) {
+            ++touching;
+            min_gap = std::min(min_gap, g.gap);
+          }
+        }
+      const std::string scene = "lower " + std::to_string(b.lower_rows) + " rows, upper " +
+                                std::to_string(b.upper_rows) + ", strain " + std::to_string(strain);
+      EXPECT_GE(touching, b.upper_x1 - b.upper_x0) << scene;    // every particle on its partner
+      EXPECT_GT(min_gap, 1.0 - 1e-5) << scene;                  // O(strain^2): 2e-6 at 1e-3
+    }
 }
 
 // ---- the contact pair helpers of fix gpd/friction (theory §4.1) ----------------------

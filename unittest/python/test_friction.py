@@ -291,6 +291,63 @@ run 0
     gpdtest.expect_error(make_lmp, text, r"fix gpd/friction requires pair_style gpd/bond")
 
 
+@pytest.mark.parametrize("dim", [2, 3])
+def test_specimen_at_rest_on_a_platen_of_its_width(make_lmp, dim):
+    """A bonded block resting, unloaded, on a prescribed platen of the same width (edges
+    stacked): nothing moves.  Next to the edges the two bodies' surface normals tilt in mirror
+    image; the normal of one side measured an overlap of 0.11 to 0.29 d across the other, and
+    the platen kicked the block to 290 m/s (2D) / 560 m/s (3D) at the first step."""
+    if dim == 2:
+        geometry = """dimension 2
+boundary s s p
+lattice sq 1e-3
+region box block -2 14 -2 12 -0.5 0.5
+create_box 2 box
+region plat block -0.25 11.25 -0.25 2.25 INF INF
+region blk block -0.25 11.25 2.75 8.25 INF INF
+mass * 2.65e-3"""
+    else:
+        geometry = """dimension 3
+boundary s s s
+lattice sc 1e-3
+region box block -2 9 -2 9 -2 12
+create_box 2 box
+region plat block -0.25 6.25 -0.25 6.25 -0.25 2.25
+region blk block -0.25 6.25 -0.25 6.25 2.75 6.25
+mass * 2.65e-6"""
+    lmp = make_lmp()
+    lmp.commands_string(f"""units si
+atom_modify map array
+{geometry}
+create_atoms 1 region plat
+create_atoms 2 region blk
+pair_style gpd/bond 1.5e-3
+pair_coeff * * {gpdtest.ROCK_FILE} granite granite
+pair_coeff 1 2 none
+group plat type 1
+group block type 2
+fix nve all nve
+fix hold plat setforce 0 0 0
+fix fr all gpd/friction mu_k 0.5 bodies 1 2 prescribed plat
+variable speed atom sqrt(vx*vx+vy*vy+vz*vz)
+compute vmax block reduce max v_speed
+variable fn atom abs(f_fr[{dim}])
+compute fn plat reduce sum v_fn
+timestep 5e-8
+thermo_style custom step c_vmax c_fn
+run 0
+variable fn0 equal c_fn
+variable fn0_value equal ${{fn0}}
+run 300
+""")
+    vmax = lmp.extract_compute("vmax", 0, 0)
+    fn0 = lmp.extract_variable("fn0_value")
+    print(f"\n{dim}D block on a platen of its width: max speed {vmax:.3g} m/s after 300 steps; "
+          f"platen normal reaction at the first step {fn0:.3g} N")
+    assert vmax < 1e-6
+    assert fn0 < 1e-3
+
+
 def closed_flaw(contact):
     """contact: 'friction' (fix gpd/friction), 'damage' (the automatic frictionless contact of
     fix gpd/damage) or 'none' (contact no)."""

@@ -235,11 +235,20 @@ template <int D> inline double frictional_work(const Vec<D> &ft, const Vec<D> &w
 // h = 1.5 dx, 0.87 at a corner); a = 0 where none is defined (a lone particle, the inside of a
 // body, a row of particles):
 //   n = (a_i - a_j) / |a_i - a_j|   if a_i.a_j < -cos 5 deg (two parallel faces),
+//   n = the one of a_i, -a_j and (a_i - a_j) / |a_i - a_j| with the largest gap, where the two
+//                                   are about as sharp (|c_i - c_j| < 0.05): the mirror-image
+//                                   tilted normals next to the corners of two bodies stacked
+//                                   edge to edge (a specimen on a platen of its width) give the
+//                                   plane between them,
 //   n = a_i  or  n = -a_j           else, the normal of the flatter one (smaller c): a corner
-//                                   on a face touches along the face's normal           (eq. 28a)
+//                                   on a face touches along the face's normal         (eq. 28a)
 // with the normal gap g = (x_j - x_i).n and the lateral offset t = |r - g n| (eq. 28b); the pair
-// touches when g < d and t < 0.75 d (eq. 28c). Where neither gives a normal, the sharpness is
-// equal, or the normal does not face the partner, the line of centres is the normal and g = |r|.
+// touches when g < d and t < 0.75 d (eq. 28c). Where neither gives a normal, the two normals do
+// not face each other (a_i.a_j > -cos 60 deg: corner on corner, where the normal of one corner
+// would measure a false overlap of 0.29 d across the other), or the normal does not face the
+// partner, the line of centres is the normal and g = |r|. Limitation: a plate of two rows stacked
+// edge to edge on a thicker body is no mirror image of it (next to the corners sharpness 0.562
+// and 45 deg against 0.69 and 27 deg); those pairs keep the flatter one's normal.
 template <int D> struct BodyContactGeometry {
   Vec<D> n = Vec<D>::Zero();    // unit normal from i to j
   double gap = 0.0;             // normal gap between the particle centres
@@ -250,6 +259,12 @@ template <int D> struct BodyContactGeometry {
 constexpr double kLateralReach = 0.75;         // in contact distances: a particle straddling two
                                                // particles of the other surface touches both
 constexpr double kParallelFaces = 0.99619470;  // cos 5 deg
+constexpr double kFacingSurfaces = 0.5;        // cos 60 deg: two outward normals at most 120 deg apart
+                                               // do not face each other (a corner on a face: 135 deg
+                                               // in 2D, 125 deg at a cube's vertex)
+constexpr double kAsSharp = 0.05;              // sharpness difference below which neither side
+                                               // is the flatter (a face 0.57, next to a corner
+                                               // 0.69, a corner 0.87 on a square lattice)
 
 template <int D> struct SurfacePoint {
   Vec<D> a = Vec<D>::Zero();    // outward unit normal, zero if none
@@ -266,11 +281,19 @@ inline BodyContactGeometry<D> body_contact_geometry(const SurfacePoint<D> &p_i, 
   const bool has_i = p_i.defined(), has_j = p_j.defined();
   Vec<D> n = Vec<D>::Zero();
   bool surfaces = true;
-  if (has_i && has_j && p_i.a.dot(p_j.a) < -kParallelFaces)
+  if (has_i && has_j && p_i.a.dot(p_j.a) > -kFacingSurfaces)
+    surfaces = false;    // corner on corner (two stacked bodies' corners): no face between them
+  else if (has_i && has_j && p_i.a.dot(p_j.a) < -kParallelFaces)
     n = (p_i.a - p_j.a).normalized();
-  else if (has_i && (!has_j || p_i.sharpness < p_j.sharpness))
+  else if (has_i && has_j && std::abs(p_i.sharpness - p_j.sharpness) < kAsSharp) {
+    // neither is the flatter: of a_i, -a_j and their mean the one that sees the pair farthest
+    // apart (the mean for the mirror images of two bodies stacked edge to edge)
+    n = (p_i.a - p_j.a).normalized();
+    if (r.dot(p_i.a) > r.dot(n)) n = p_i.a;
+    if (-r.dot(p_j.a) > r.dot(n)) n = -p_j.a;
+  } else if (has_i && (!has_j || p_i.sharpness < p_j.sharpness))
     n = p_i.a;
-  else if (has_j && (!has_i || p_j.sharpness < p_i.sharpness))
+  else if (has_j)
     n = -p_j.a;
   else
     surfaces = false;
