@@ -2,7 +2,7 @@
 how many of them are near the loading layers, near the free sides, and in each third of the
 height (issue 10: damage must localise into cracks; the target counts D > 0.1 at the end).
 
-    python ../damage_regions.py [RUN_DIR] [--threshold 0.1] [--dx 5e-4] [--grip 4] [--near 6]
+    python ../damage_regions.py [RUN_DIR] [--threshold 0.1] [--dx 5e-4] [--grip 4] [--near 6] [--history]
 
 Reads frictional_flaw.dump (id x y damage ...) in RUN_DIR (default: the current directory)
 and prints one line per snapshot asked for (the last one, and the last one at or before
@@ -33,6 +33,19 @@ def regions(ref, dx, grip, near):
     return body, near_layer, near_side, thirds
 
 
+def history(run_dir, snaps, threshold):
+    """One line per snapshot: step, stress / peak (the nearest row of frictional_flaw.txt at
+    or before the snapshot), fraction of all particles with D above the threshold."""
+    h = np.loadtxt(run_dir / "frictional_flaw.txt")
+    k_peak = int(np.argmax(h[:, 2]))
+    peak = h[k_peak, 2]
+    print(f"peak {peak / 1e6:.1f} MPa at step {int(h[k_peak, 0])}")
+    for step, _, cols in snaps:
+        rows = h[h[:, 0] <= step]
+        at = f"{rows[-1, 2] / peak:.3f} of the peak (step {int(rows[-1, 0])})" if len(rows) else "-"
+        print(f"  step {step}: stress {at}; D > {threshold:g} on {np.mean(cols['damage'] > threshold):.3f} of all")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("run_dir", nargs="?", default=".")
@@ -40,8 +53,13 @@ def main():
     ap.add_argument("--dx", type=float, default=5e-4, help="lattice spacing in m (default 5e-4)")
     ap.add_argument("--grip", type=int, default=4, help="rows in each loading layer (default 4)")
     ap.add_argument("--near", type=int, default=6, help="spacings from a layer that count as near it (default 6)")
+    ap.add_argument("--history", action="store_true",
+                    help="also list every snapshot: the stress there as a fraction of the peak "
+                         "(from frictional_flaw.txt) and the fraction of all particles above the threshold")
     args = ap.parse_args()
     snaps = read_dump(pathlib.Path(args.run_dir) / "frictional_flaw.dump")
+    if args.history:
+        history(pathlib.Path(args.run_dir), snaps, args.threshold)
     order = lambda cols: np.argsort(cols["id"])    # noqa: E731
     ref = {k: v[order(snaps[0][2])] for k, v in snaps[0][2].items()}
     body, near_layer, near_side, thirds = regions(ref, args.dx, args.grip, args.near)

@@ -117,6 +117,29 @@ def test_joint_normal_to_the_load_transmits_it_without_opening(tmp_path):
     assert closing < 0.3 * affine
 
 
+@pytest.mark.parametrize("platen", ["bonded", "frictional"])
+def test_flagship_stress_is_the_load_the_specimen_carries(tmp_path, platen):
+    """The flagship input (dx 1 mm, elastic range, strain 4e-4 at 20 /s) with its bonded
+    loading layers and with frictional platens (``-var platen frictional``, the stress from
+    the platens' contact reactions): the reported axial stress is the force every full-width
+    row of the specimen carries, the mean of -sigma_yy (compute gpd/atom) over a row, in the
+    rows 4-8 mm inside either end of the specimen, away from the flaw and from the rows next to
+    the platens
+    (measured: within 0.4 % bonded, 1.4 % frictional)."""
+    h = run(tmp_path, FLAG, "load", dx=1e-3, strain_end=4e-4, drop=0.0, dumpevery=660, platen=platen)
+    from lammps_gpd.dump import read_dump
+    snaps = read_dump(tmp_path / "load.dump")
+    step, _, cols = snaps[-1]
+    y0 = snaps[0][2]["y"] * 1e3
+    reported = h[h[:, 0] == step][0, 2] / 1e6
+    rows = [-cols["syy_MPa"][np.abs(y0 - y) < 0.1].mean() for y in (8, 9, 10, 11, 12, 27, 28, 29, 30, 31)]
+    print(f"{platen}: reported {reported:.3f} MPa at step {step}; row means "
+          + " ".join(f"{r:.2f}" for r in rows))
+    assert reported > 20.0
+    for r in rows:
+        assert abs(r / reported - 1.0) < 0.02
+
+
 def lattice_block(text_after):
     return gpdtest.plugin_header() + """units si
 dimension 2
