@@ -34,7 +34,7 @@ using namespace FixConst;
 
 using gpd::kTouch;
 
-// the overlap recovery of crack faces, fragments and prescribed particles is not bounded
+// the overlap recovery of crack faces and fragments is not bounded
 // (theory eq. 25a bounds only body pairs)
 constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 
@@ -524,10 +524,10 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
     const double mred =
         gpd::face_contact_mass(mass_of[i], mass_of[j], c_i, c_j, fixed_i, fixed_j, ncontact[i], ncontact[j]);
     const gpd::FrictionLaw &lw = laws(type[i], type[j]);
-    // against a particle of prescribed motion an overlap is always removed at the full rate:
-    // the imposed motion does the work, and nothing may pass through a platen
-    const double bound = fixed_i || fixed_j ? kUnbounded : reach;
-    const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, overlap), bound);
+    // a body pair's overlap is bounded also against a particle of prescribed motion: its gap
+    // is measured along surface normals there too (a specimen's corner losing bonds next to
+    // a platen's edge was thrown off at 600 m/s); the approach is still stopped
+    const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, overlap), reach);
     if (c.mode == gpd::ContactMode::Open) return;
     // summed per particle, added to f after all contacts (a prescribed particle's is only
     // reported: its motion is imposed)

@@ -202,6 +202,25 @@ TEST(BodyContact, TheFlatterSurfaceGivesTheNormal)
   }
 }
 
+// the corner of a plate of two rows (its normal 63 deg off the face's, sharpness 0.877) on a
+// face: the face's normal still (117 deg between the two normals: they face each other)
+TEST(BodyContact, ThinPlateCornerOnAFaceTakesTheFaceNormal)
+{
+  SurfacePoint<2> corner, face;
+  const double tilt = std::atan(2.0);    // s of the corner of a 2-row plate, support 3 dx: (-2, -1) / sqrt 5
+  corner.a = Vec<2>(-std::sin(tilt), -std::cos(tilt));
+  corner.sharpness = 0.877;
+  face.a = Vec<2>(0.0, 1.0);
+  face.sharpness = 0.5675;
+  for (double offset : {-0.5, 0.0, 0.3, 0.7}) {
+    const Vec<2> r(offset, -0.98);
+    const auto g = body_contact_geometry<2>(corner, face, r);
+    EXPECT_TRUE(g.from_surfaces);
+    EXPECT_NEAR((g.n - Vec<2>(0.0, -1.0)).norm(), 0.0, 1e-15);
+    EXPECT_NEAR(g.gap, 0.98, 1e-15);
+  }
+}
+
 // no normal on either side, equally sharp non-parallel normals, or a normal that does not face
 // the partner: the line of centres
 TEST(BodyContact, FallsBackToTheLineOfCentres)

@@ -348,6 +348,48 @@ run 300
     assert fn0 < 1e-3
 
 
+@pytest.mark.parametrize("overlap", [0.05, 0.2])
+def test_overlap_on_a_platen_is_recovered_at_the_bounded_rate(make_lmp, overlap):
+    """A lone particle (type 2, at rest) put inside the contact distance d of a prescribed
+    platen's face by `overlap` d: it leaves at the bounded rate of theory eq. 25a,
+    beta max(|w| dt, kappa d) / dt = 20 m/s (beta = 0.1, kappa = 0.01, w = 0 at first; the
+    velocity after 10 steps), not at the full rate beta delta / dt of eq. 25 (100 and 400 m/s).
+    A body pair with a prescribed particle measures its gap along surface normals like any
+    body pair, and with the full rate a false overlap next to a platen's edge threw particles
+    off at 726 m/s."""
+    dx, dt, beta, kappa = 1e-3, 5e-8, 0.1, 0.01
+    lmp = make_lmp()
+    lmp.commands_string(f"""units si
+dimension 2
+boundary s s p
+atom_modify map array
+lattice sq {dx}
+region box block -2 14 -2 8 -0.5 0.5
+create_box 2 box
+region plat block -0.25 11.25 -0.25 2.25 INF INF
+create_atoms 1 region plat
+create_atoms 2 single 5.0 {3.0 - overlap} 0.0
+mass * 2.65e-3
+pair_style gpd/bond 1.5e-3
+pair_coeff * * {gpdtest.ROCK_FILE} granite granite
+pair_coeff 1 2 none
+group plat type 1
+group probe type 2
+fix nve all nve
+fix hold plat setforce 0 0 0
+fix fr all gpd/friction mu_k 0.5 bodies 1 2 prescribed plat distance {dx}
+compute vy probe reduce max vy
+timestep {dt}
+thermo_style custom step c_vy
+run 10
+""")
+    vy = lmp.extract_compute("vy", 0, 0)
+    expected = beta * kappa * dx / dt
+    print(f"\nparticle {overlap} d inside a platen's face: leaves at {vy:.6g} m/s (eq. 25a: {expected:.6g}; "
+          f"full rate {beta * overlap * dx / dt:.6g})")
+    assert vy == pytest.approx(expected, rel=1e-9)
+
+
 def closed_flaw(contact):
     """contact: 'friction' (fix gpd/friction), 'damage' (the automatic frictionless contact of
     fix gpd/damage) or 'none' (contact no)."""

@@ -244,7 +244,7 @@ template <int D> inline double frictional_work(const Vec<D> &ft, const Vec<D> &w
 //                                   on a face touches along the face's normal         (eq. 28a)
 // with the normal gap g = (x_j - x_i).n and the lateral offset t = |r - g n| (eq. 28b); the pair
 // touches when g < d and t < 0.75 d (eq. 28c). Where neither gives a normal, the two normals do
-// not face each other (a_i.a_j > -cos 60 deg: corner on corner, where the normal of one corner
+// not face each other (a_i.a_j > -cos 80 deg: corner on corner, where the normal of one corner
 // would measure a false overlap of 0.29 d across the other), or the normal does not face the
 // partner, the line of centres is the normal and g = |r|. Limitation: a plate of two rows stacked
 // edge to edge on a thicker body is no mirror image of it (next to the corners sharpness 0.562
@@ -259,9 +259,10 @@ template <int D> struct BodyContactGeometry {
 constexpr double kLateralReach = 0.75;         // in contact distances: a particle straddling two
                                                // particles of the other surface touches both
 constexpr double kParallelFaces = 0.99619470;  // cos 5 deg
-constexpr double kFacingSurfaces = 0.5;        // cos 60 deg: two outward normals at most 120 deg apart
-                                               // do not face each other (a corner on a face: 135 deg
-                                               // in 2D, 125 deg at a cube's vertex)
+constexpr double kFacingSurfaces = 0.17364818; // cos 80 deg: two outward normals less than 100 deg
+                                               // apart do not face each other: corner on corner
+                                               // (70-90 deg; a corner on a face: 117 deg at a plate
+                                               // of two rows, 125 deg at a cube's vertex, 135 deg)
 constexpr double kAsSharp = 0.05;              // sharpness difference below which neither side
                                                // is the flatter (a face 0.57, next to a corner
                                                // 0.69, a corner 0.87 on a square lattice)
