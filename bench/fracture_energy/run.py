@@ -106,7 +106,8 @@ def plot(results):
         t = h[:, 0] * 3e-5 * r["dx"] * 1e6
         label = f"{r['dim']}D, dx {r['dx'] * 1e3:g} mm"
         ax1.plot(t, dissipated(h, 3e-5 * r["dx"], SCENES[r["dim"]]["area"]), label=label)
-        ax2.plot(t, -h[:, 5] / -h[:, 5].max(), label=label)
+        force = -h[:, 5]
+        ax2.plot(t, force / np.abs(force).max(), label=label)    # a start-up value of the other sign may be the max
     ax1.axhline(G_F, color="k", ls=":", lw=1, label="G_f (input)")
     ax1.set_ylabel("W_ext - (pe + ke), J/m^2")
     ax1.set_ylim(0, 1.5 * G_F)
