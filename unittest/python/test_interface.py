@@ -140,6 +140,14 @@ def test_flagship_stress_is_the_load_the_specimen_carries(tmp_path, platen):
         assert abs(r / reported - 1.0) < 0.02
 
 
+def test_flagship_refuses_an_unknown_platen(tmp_path):
+    """-var platen takes bonded or frictional; anything else stops before the box is made."""
+    res = gpdtest.run_lmp(FLAG, tmp_path, variables=dict(platen="glued"), timeout=120)
+    assert res.returncode != 0
+    assert "ERROR: platen is bonded or frictional" in res.stdout + res.stderr
+    assert "Created" not in res.stdout
+
+
 def lattice_block(text_after):
     return gpdtest.plugin_header() + """units si
 dimension 2
