@@ -526,7 +526,7 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
     const gpd::FrictionLaw &lw = laws(type[i], type[j]);
     // a body pair's overlap is bounded also against a particle of prescribed motion: its gap
     // is measured along surface normals there too (a specimen's corner losing bonds next to
-    // a platen's edge was thrown off at 600 m/s); the approach is still stopped
+    // a platen's edge was thrown off at 726 m/s); the approach is still stopped
     const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, overlap), reach);
     if (c.mode == gpd::ContactMode::Open) return;
     // summed per particle, added to f after all contacts (a prescribed particle's is only

@@ -124,8 +124,8 @@ def test_flagship_stress_is_the_load_the_specimen_carries(tmp_path, platen):
     the platens' contact reactions): the reported axial stress is the force every full-width
     row of the specimen carries, the mean of -sigma_yy (compute gpd/atom) over a row, in the
     rows 4-8 mm inside either end of the specimen, away from the flaw and from the rows next to
-    the platens
-    (measured: within 0.4 % bonded, 1.4 % frictional)."""
+    the platens (equilibrium of the quasi-static specimen; measured: within 0.4 % bonded,
+    1.4 % frictional, against 2 % allowed for the dynamics of the loading at 20 /s)."""
     h = run(tmp_path, FLAG, "load", dx=1e-3, strain_end=4e-4, drop=0.0, dumpevery=660, platen=platen)
     from lammps_gpd.dump import read_dump
     snaps = read_dump(tmp_path / "load.dump")
