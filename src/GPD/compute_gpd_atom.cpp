@@ -23,7 +23,7 @@ ComputeGPDAtom::ComputeGPDAtom(LAMMPS *lmp, int narg, char **arg) :
 {
   if (narg < 4)
     error->all(FLERR, "compute gpd/atom: give at least one attribute (sxx ... syz, fxx ... fzz, vol, "
-                      "nbond, fragment)");
+                      "nbond, fragment, thin)");
   static const char *sig[6] = {"sxx", "syy", "szz", "sxy", "sxz", "syz"};
   static const char *defg[9] = {"fxx", "fxy", "fxz", "fyx", "fyy", "fyz", "fzx", "fzy", "fzz"};
   for (int iarg = 3; iarg < narg; iarg++) {
@@ -51,10 +51,14 @@ ComputeGPDAtom::ComputeGPDAtom(LAMMPS *lmp, int narg, char **arg) :
       columns.push_back({FRAGMENT, 0});
       found = true;
     }
+    if (!found && strcmp(a, "thin") == 0) {
+      columns.push_back({THIN, 0});
+      found = true;
+    }
     if (!found)
       error->all(FLERR,
                  "compute gpd/atom: unknown attribute '{}'; use sxx syy szz sxy sxz syz (Cauchy "
-                 "stress), fxx ... fzz (deformation gradient), vol, nbond or fragment",
+                 "stress), fxx ... fzz (deformation gradient), vol, nbond, fragment or thin",
                  a);
   }
   peratom_flag = 1;
@@ -126,6 +130,9 @@ void ComputeGPDAtom::compute_peratom()
             break;
           case FRAGMENT:
             value = solid.fragment[i] ? 1.0 : 0.0;
+            break;
+          case THIN:
+            value = solid.thin && solid.thin[i] ? 1.0 : 0.0;
             break;
         }
       }

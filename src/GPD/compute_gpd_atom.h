@@ -27,7 +27,7 @@ class ComputeGPDAtom : public Compute {
   double memory_usage() override;
 
  private:
-  enum Field { SIGMA, DEFGRAD, VOLUME, NBOND, FRAGMENT };
+  enum Field { SIGMA, DEFGRAD, VOLUME, NBOND, FRAGMENT, THIN };
   struct Column {
     Field field;
     int index;

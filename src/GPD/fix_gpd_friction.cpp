@@ -477,7 +477,7 @@ template <int D> void FixGPDFriction::face_rates()
   for (int i = 0; i < nlocal; i++) {
     bool face = false;
     for (int k = 0; k < t.bonds(i) && !face; k++) face = !t.intact(i, k);
-    if (!face || solid.fragment[i]) {
+    if (!face || !solid.has_gradient(i)) {
       gpd::store_block<D>(gpd::Mat<D>::Zero(), fdot[i]);
       for (int d = 0; d < 3; d++) fdot[i][9 + d] = 0.0;
       continue;
@@ -573,15 +573,15 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
       const double *Nr = faces ? faces + 3 * ((size_t) i * bonds->slots() + k) : nullptr;
       gpd::Mat<D> Fbar;
       if (Nr && (Nr[0] != 0.0 || Nr[1] != 0.0 || Nr[2] != 0.0) &&
-          gpd::mean_deformation_gradient<D>(gpd::load_block<D>(solid.F + 9 * (size_t) i), solid.fragment[i],
-                                            gpd::load_block<D>(solid.F + 9 * (size_t) j), solid.fragment[j], Fbar)) {
+          gpd::mean_deformation_gradient<D>(gpd::load_block<D>(solid.F + 9 * (size_t) i), !solid.has_gradient(i),
+                                            gpd::load_block<D>(solid.F + 9 * (size_t) j), !solid.has_gradient(j), Fbar)) {
         gpd::Mat<D> Fbar_dot;
-        gpd::mean_deformation_gradient<D>(gpd::load_block<D>(fdot[i]), solid.fragment[i], gpd::load_block<D>(fdot[j]),
-                                          solid.fragment[j], Fbar_dot);
+        gpd::mean_deformation_gradient<D>(gpd::load_block<D>(fdot[i]), !solid.has_gradient(i), gpd::load_block<D>(fdot[j]),
+                                          !solid.has_gradient(j), Fbar_dot);
         const auto g = gpd::face_geometry<D>(Fbar, Fbar_dot, Eigen::Map<const Vec>(Nr), X, xij, w);
         if (gpd::face_in_contact<D>(g, r0)) {
           // the response of the jump to the pair force (eq. 30c): each side's weight in Fbar
-          const double wi = solid.fragment[i] ? 0.0 : solid.fragment[j] ? 1.0 : 0.5, wj = 1.0 - wi;
+          const double wi = !solid.has_gradient(i) ? 0.0 : !solid.has_gradient(j) ? 1.0 : 0.5, wj = 1.0 - wi;
           const Vec si = Eigen::Map<const Vec>(fdot[i] + 9), sj = Eigen::Map<const Vec>(fdot[j] + 9);
           contact(i, j, g.n, g.rate, -g.gap, kUnbounded, 1.0 - wi * si.dot(X), 1.0 + wj * sj.dot(X));
         }

@@ -66,15 +66,15 @@ constexpr long long MAX_MATERIAL_FILE_BYTES = 16LL << 20;
 /* ---------------------------------------------------------------------- */
 
 PairGPDBond::PairGPDBond(LAMMPS *lmp) :
-    Pair(lmp), bonds(nullptr), col_correction(-1), col_stiffness(-1), stale_mask(0), fragment_mask(0),
+    Pair(lmp), bonds(nullptr), col_correction(-1), col_stiffness(-1), stale_mask(0), fragment_mask(0), thin_mask(0),
     dt_stable(0.0), state_ready(false), bonds_made(false), masses_checked(false), restart_h(0.0), nmax(0),
-    defgrad(nullptr), astress(nullptr), fragment(nullptr), losing(nullptr), measure(nullptr), cache_stamp(-1), cache_nlocal(-1)
+    defgrad(nullptr), astress(nullptr), fragment(nullptr), thin(nullptr), no_hourglass(nullptr), losing(nullptr), measure(nullptr), cache_stamp(-1), cache_nlocal(-1)
 {
   single_enable = 0;
   restartinfo = 1;
   manybody_flag = 1;
   no_virial_fdotr_compute = 1;
-  comm_forward = 11;    // F (up to 9 values) + fragment flag + losing flag
+  comm_forward = 12;    // F (up to 9 values) + fragment and thin flags + losing flag
 }
 
 PairGPDBond::~PairGPDBond()
@@ -86,6 +86,8 @@ PairGPDBond::~PairGPDBond()
   memory->destroy(defgrad);
   memory->destroy(astress);
   memory->destroy(fragment);
+  memory->destroy(thin);
+  memory->destroy(no_hourglass);
   memory->destroy(losing);
   memory->destroy(measure);
 }
@@ -382,6 +384,7 @@ void PairGPDBond::init_style()
   col_stiffness = bonds->add_atom_column("stiffness", 1, 1.0);
   stale_mask = bonds->add_atom_flag("correction_stale", true);
   fragment_mask = bonds->add_atom_flag("fragment", false);
+  thin_mask = bonds->add_atom_flag("thin", false);
   bonds->set_stressless_flag(fragment_mask);
   cache_stamp = -1;
   // no perpetual neighbor list: bonded work walks the bond lists (the bond store asks for
@@ -511,11 +514,15 @@ void PairGPDBond::grow_work_arrays()
   memory->destroy(defgrad);
   memory->destroy(astress);
   memory->destroy(fragment);
+  memory->destroy(thin);
+  memory->destroy(no_hourglass);
   memory->destroy(losing);
   memory->destroy(measure);
   memory->create(defgrad, nmax, 9, "pair:gpd_defgrad");
   memory->create(astress, nmax, 9, "pair:gpd_astress");
   memory->create(fragment, nmax, "pair:gpd_fragment");
+  memory->create(thin, nmax, "pair:gpd_thin");
+  memory->create(no_hourglass, nmax, "pair:gpd_no_hourglass");
   memory->create(losing, nmax, "pair:gpd_losing");
   memory->create(measure, nmax, "pair:gpd_measure");
   cache_stamp = -1;
@@ -633,15 +640,23 @@ template <int D> void PairGPDBond::update_corrections()
     gpd::row_shape_matrix<D>(a, i, m);
     const gpd::Mat<D> M = gpd::load_block<D>(m);
     gpd::Mat<D> L;
-    const bool ok = solid->has_material(atom->type[i]) && gpd::correction_from_shape<D>(M, L);
-    if (!ok) L.setZero();
-    gpd::store_correction<D>(L, lcorr + 9 * (size_t) i);
+    const bool material = solid->has_material(atom->type[i]);
+    const bool ok = material && gpd::correction_from_shape<D>(M, L);
     stiffness[i] = gpd::stiffness_factor(t, i, solid->kernel());
+    // bonds that span too few directions: a thin particle if damage broke none of them (its
+    // support is the body's shape: flaws and surfaces), else a free fragment (theory §2.4)
+    const bool thin_i = !ok && material && stiffness[i] == 1.0 && gpd::thin_correction_from_shape<D>(M, L) > 0;
+    if (!ok && !thin_i) L.setZero();
+    gpd::store_correction<D>(L, lcorr + 9 * (size_t) i);
     bonds->clear_flag(i, stale_mask);
-    if (ok)
+    if (ok || thin_i)
       bonds->clear_flag(i, fragment_mask);
     else
       bonds->set_flag(i, fragment_mask);
+    if (thin_i)
+      bonds->set_flag(i, thin_mask);
+    else
+      bonds->clear_flag(i, thin_mask);
   }
 }
 
@@ -682,9 +697,9 @@ template <int D> void PairGPDBond::energy_before_breaks()
       double w = 0.0;
       solid->piola<D>(gpd::load_block<D>(defgrad[i]), type[i], stiffness[i], P, w);
       e = solid->thickness_factor() * measure[i] * w;
-      if (hourglass) {
+      if (hourglass && !thin[i]) {
         double Q[D * D], fh[D];
-        e += bond_loops<D>().hourglass_energy(a, x, fcolumns.data(), fragment, i, Q, fh);
+        e += bond_loops<D>().hourglass_energy(a, x, fcolumns.data(), no_hourglass, i, Q, fh);
       }
     }
     release_set.push_back(i);
@@ -699,14 +714,17 @@ template <int D> gpd::Mat<D> PairGPDBond::deformation_of(const gpd::ActiveBonds 
 {
   using Mat = gpd::Mat<D>;
   fragment[i] = !solid->has_material(atom->type[i]) || bonds->flag(i, fragment_mask);
+  thin[i] = !fragment[i] && bonds->flag(i, thin_mask);
+  no_hourglass[i] = fragment[i] || thin[i];
   if (fragment[i]) {
     gpd::store_block<D>(Mat::Identity(), defgrad[i]);
     return Mat::Identity();
   }
   double G[D * D];
   bond_loops<D>().deformation_sum(a, atom->x[0], i, G);
-  const Mat F = gpd::deformation_gradient<D>(gpd::load_block<D>(G),
-                                             gpd::load_correction<D>(bonds->atom_column(col_correction) + 9 * (size_t) i));
+  const Mat L = gpd::load_correction<D>(bonds->atom_column(col_correction) + 9 * (size_t) i);
+  Mat F = gpd::deformation_gradient<D>(gpd::load_block<D>(G), L);
+  if (thin[i]) F = solid->complete_thin_gradient<D>(F, L, atom->type[i]);    // eqs. 6b-6c
   gpd::store_block<D>(F, defgrad[i]);
   return F;
 }
@@ -718,8 +736,11 @@ template <int D> void PairGPDBond::send_deformation(bool with_losing)
   comm_fields.clear();
   comm_fields.add(defgrad[0], 9, D * D);
   comm_fields.add(fragment, 1, 1);
+  comm_fields.add(thin, 1, 1);
   if (with_losing) comm_fields.add(losing, 1, 1);
   comm->forward_comm(this, comm_fields.width());
+  const int nall_ = atom->nlocal + atom->nghost;
+  for (int i = atom->nlocal; i < nall_; i++) no_hourglass[i] = fragment[i] || thin[i];
   if (params.c_hourglass > 0.0) {
     constexpr int B = gpd::kColumnBlock<D>;
     const int nall = atom->nlocal + atom->nghost;
@@ -837,10 +858,10 @@ template <int D> void PairGPDBond::compute_dim()
     const double Vi = solid->thickness_factor() * measure[i];
     double e_hg = 0.0;
     const bool energy_i = energy || (releasing && in_release[i]);
-    if (hourglass) {
+    if (hourglass && !thin[i]) {
       double Q[D * D], fh[D];
-      e_hg = energy_i ? loops.hourglass_energy(a, x, fcolumns.data(), fragment, i, Q, fh)
-                      : loops.hourglass(a, x, fcolumns.data(), fragment, i, Q, fh);
+      e_hg = energy_i ? loops.hourglass_energy(a, x, fcolumns.data(), no_hourglass, i, Q, fh)
+                      : loops.hourglass(a, x, fcolumns.data(), no_hourglass, i, Q, fh);
       for (int d = 0; d < D; d++) f[i][d] += fh[d];
       P -= gpd::load_block<D>(Q) / (2.0 * Vi);
     }
@@ -922,7 +943,7 @@ template <int D> void PairGPDBond::tally_virial(bool need_fcolumns)
     double *vv = &particle_virial[(size_t) 6 * i];
     for (int m = 0; m < a.count[i]; m++) {
       double xij[D], fij[D];
-      gpd::bond_force<D>(a, x, fcolumns.data(), acolumns.data(), fragment, i, m, Vi, xij, fij);
+      gpd::bond_force<D>(a, x, fcolumns.data(), acolumns.data(), no_hourglass, i, m, Vi, xij, fij);
       if (viscous) {
         const int j = a.partner[a.row(i) + m];
         const Vec gij = Eigen::Map<const Vec>(a.g + D * (a.row(i) + m));
@@ -1002,6 +1023,7 @@ GPDSolidState PairGPDBond::state() const
   s.dim = domain->dimension;
   s.F = defgrad ? defgrad[0] : nullptr;
   s.fragment = fragment;
+  s.thin = thin;
   s.stiffness = bonds ? bonds->atom_column(col_stiffness) : nullptr;
   s.measure = measure;
   s.rows = rows();

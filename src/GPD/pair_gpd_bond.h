@@ -33,6 +33,7 @@ struct GPDSolidState {
   int dim = 0;
   const double *F = nullptr;           // deformation gradient, D x D row-major, rows of 9
   const int *fragment = nullptr;       // 1: free fragment or no material (F = I, no stress)
+  const int *thin = nullptr;           // 1: thin particle (bar or membrane, eqs. 6a-6c): F completed
   const double *stiffness = nullptr;   // g_i = 1 - D_i^f (eq. 10c)
   const double *measure = nullptr;     // kernel measure of eqs. 4-6 (area in 2D, volume in 3D)
   gpd::ActiveBonds rows;               // active bonds of the local atoms with g_ij (eq. 3)
@@ -46,6 +47,9 @@ struct GPDSolidState {
   // its forces, when a fix asked for them (PairGPDBond::request_cauchy_stress); else nullptr
   const double *sigma = nullptr;
   void deformation_gradient(int i, double F9[9]) const;    // row-major 3x3
+  // F_i is that of its own full support: not a fragment, not thin (F of a thin particle is
+  // completed in the directions its bonds do not span, and its rate is not)
+  bool has_gradient(int i) const { return !fragment[i] && !(thin && thin[i]); }
 };
 
 // Elastic solid from corrected SPH over fixed virtual bonds (doc/pair_gpd_bond.rst). The
@@ -91,7 +95,7 @@ class PairGPDBond : public Pair {
 
   class FixGPDBonds *bonds;
   int col_correction, col_stiffness;    // the store's per-atom columns L_i (9) and g_i
-  int stale_mask, fragment_mask;        // the store's per-atom flags
+  int stale_mask, fragment_mask, thin_mask;    // the store's per-atom flags
   double dt_stable;
   bool state_ready;
   bool bonds_made;       // this pair has run with created bonds (unfix GPD_BONDS is then an error)
@@ -103,6 +107,8 @@ class PairGPDBond : public Pair {
   double **defgrad;    // F_i, D x D row-major in rows of 9
   double **astress;    // A_i = (P_i + P_hg,i) L_i, D x D row-major in rows of 9
   int *fragment;       // 1 for free fragments and particles without material
+  int *thin;           // 1 for thin particles (eqs. 6a-6c)
+  int *no_hourglass;   // fragment or thin: no hourglass term on their bonds
   int *losing;         // 1 for atoms whose deferred breaks are applied at this step
   double *measure;     // kernel measure of each particle
   GPDCommFields comm_fields;

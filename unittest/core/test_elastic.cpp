@@ -5,6 +5,7 @@
 #include "elastic.h"
 #include "material.h"
 #include "solid_model.h"
+#include "test_rock.h"
 
 #include <gtest/gtest.h>
 
@@ -19,19 +20,7 @@ using gpd::PlaneMode;
 
 namespace {
 
-Material rock(double E = 50e9, double nu = 0.25, double rho = 2650.0)
-{
-  Material m;
-  m.name = "test";
-  m.density = rho;
-  m.youngs = E;
-  m.poisson = nu;
-  m.hb.sigma_c = 200e6;
-  m.hb.m_b = 25.0;
-  m.hb.s = 1.0;
-  m.hb.a = 0.5;
-  return m;
-}
+using gpd_test::rock;
 
 // hand formulas
 double lam(double E, double nu) { return E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)); }

@@ -385,6 +385,27 @@ def set_positions(lmp, xnew):
     x[order, :dim] = xnew
 
 
+def impose_standing_wave(lmp, X, wavelength, strain=1e-5):
+    """Displace the particles (reference positions X, ordered by ID) by u_x = a sin(k X_x),
+    strain amplitude a k = strain; returns k, a and the mode shape sin(k X_x)."""
+    k = 2.0 * math.pi / wavelength
+    amp = strain / k
+    shape = np.sin(k * X[:, 0])
+    xnew = X.copy()
+    xnew[:, 0] += amp * shape
+    set_positions(lmp, xnew)
+    return k, amp, shape
+
+
+def zero_crossings(times, q):
+    """Times at which the sampled amplitude q(t) crosses zero (linear interpolation, accurate at
+    a crossing, where q has no curvature) and the mean half period between them."""
+    crossings = [times[j] - q[j] * (times[j + 1] - times[j]) / (q[j + 1] - q[j])
+                 for j in range(len(q) - 1) if q[j] == 0.0 or q[j] * q[j + 1] < 0.0]
+    half_period = (crossings[-1] - crossings[0]) / (len(crossings) - 1) if len(crossings) > 1 else math.nan
+    return crossings, half_period
+
+
 def lattice_partners(X, dx, reach, box_cells=None):
     """Number of partners strictly closer than reach*dx of each lattice point.
 

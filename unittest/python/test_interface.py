@@ -57,6 +57,23 @@ def test_confined_joint_slides_at_the_single_plane_of_weakness_condition(tmp_pat
         assert abs((sliding - s3) / s3) <= 0.10
 
 
+def test_steep_joint_slides_with_its_sliver_tips(tmp_path):
+    """beta = 80 deg, mu = 0.5, the bench's 20 x 122 mm specimen (the joint leaves through the
+    sides): the sliver between the joint and a side is one particle wide over 5 mm at each end.
+    Those particles are thin (bars, theory eqs. 6a-6c): before they were free fragments that the
+    friction dragged with the other block, the joint's ends carried a traction ratio of 0.21
+    and the joint slid at 0.899 of Jaeger's sigma_1.  sigma_1 (mean over the last third of the
+    run) within 10 % of Jaeger."""
+    h = run(tmp_path, JOINT, "steep", beta=80.0, mu=0.5, height=0.122, strain_end=0.0021665,
+            joff=0.00025)
+    s = h[:, 2]
+    sliding = s[2 * len(s) // 3:].mean()
+    theory = jaeger(20e6, 0.5, 80.0)
+    print(f"joint at 80 deg, mu 0.5: sliding at {sliding / 1e6:.2f} MPa, Jaeger {theory / 1e6:.2f} MPa: "
+          f"sigma_1 ratio {sliding / theory:.3f}")
+    assert abs(sliding / theory - 1.0) < 0.10
+
+
 def test_direct_shear_carries_mu_sigma_n_at_an_angle_to_the_lattice(tmp_path):
     """theta = 30 deg between the lattice and the plane, mu = 0.5, sigma_n = 10 MPa raised over
     3000 steps: tau / sigma_n over the steady slide (slip >= 0.3 of the total) within 3 % of mu,

@@ -194,8 +194,10 @@ def test_fragments(make_lmp, testrock):
     chain = X[:, 0] >= 0.03 - 1e-9
     assert block.sum() == 36 and lone.sum() == 1 and chain.sum() == 5
     assert np.all(out[block, 0] == 0)
-    assert np.all(out[lone | chain, 0] == 1)
-    assert out[lone, 1][0] == 0 and np.all(out[chain, 1] >= 1)
+    # a particle without bonds is a free fragment; an unbroken chain is a bar (a thin
+    # particle, theory eqs. 6a-6c): it carries stress, and at rest F = I and no stress
+    assert out[lone, 0][0] == 1 and out[lone, 1][0] == 0
+    assert np.all(out[chain, 0] == 0) and np.all(out[chain, 1] >= 1)
     assert np.all(out[lone | chain, 2:4] == 1) and np.all(out[lone | chain, 4:6] == 0)
 
 

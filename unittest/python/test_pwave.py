@@ -47,12 +47,7 @@ def wave_speed(make_lmp, testrock, dim, plane, n, wavelength_cells):
     assert len(X) == np.prod(n)
 
     lam = wavelength_cells * DX
-    k = 2.0 * math.pi / lam
-    amp = 1e-5 / k
-    s = np.sin(k * X[:, 0])
-    xnew = X.copy()
-    xnew[:, 0] += amp * s
-    gpdtest.set_positions(lmp, xnew)
+    k, amp, s = gpdtest.impose_standing_wave(lmp, X, lam)
 
     period_steps = lam / c_ref / dt
     nsteps = int(1.9 * period_steps)
@@ -69,12 +64,8 @@ def wave_speed(make_lmp, testrock, dim, plane, n, wavelength_cells):
         q.append(np.dot(ux, s) / np.dot(s, s))
     times, q = np.array(times), np.array(q)
 
-    crossings = []
-    for j in range(len(q) - 1):
-        if q[j] == 0.0 or q[j] * q[j + 1] < 0.0:
-            crossings.append(times[j] - q[j] * (times[j + 1] - times[j]) / (q[j + 1] - q[j]))
+    crossings, half_period = gpdtest.zero_crossings(times, q)
     assert len(crossings) >= 3, f"only {len(crossings)} zero crossings"
-    half_period = (crossings[-1] - crossings[0]) / (len(crossings) - 1)
     # the first crossing is at T/4 for q(0) = amp, q'(0) = 0
     assert abs(crossings[0] - 0.5 * half_period) < 0.02 * half_period
     c = lam / (2.0 * half_period)

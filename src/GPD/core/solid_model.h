@@ -9,6 +9,7 @@
 #include "hourglass.h"
 #include "kernel.h"
 #include "material.h"
+#include "thin_support.h"
 #include "type_pair_table.h"
 #include "types.h"
 #include "viscosity.h"
@@ -116,6 +117,13 @@ class SolidModel {
       P.setZero();
       energy_density = 0.0;
     }
+  }
+  // F of a thin particle completed so that the missing directions carry no stress (eqs. 6b-6c;
+  // exact for St Venant-Kirchhoff, to first order in the strain for the neo-Hookean law).
+  template <int D> Mat<D> complete_thin_gradient(const Mat<D> &F, const Mat<D> &L, int type) const
+  {
+    const ElasticConstants &e = elastic_[type_material_[type]];
+    return gpd::complete_thin_gradient<D>(F, L, e.lambda, e.mu);
   }
   // Full 3x3 Cauchy stress (eq. 10); zero for an inverted particle of the neo-Hookean law.
   template <int D> Mat3 cauchy(const Mat<D> &F, int type, double g) const
