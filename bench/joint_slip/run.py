@@ -69,8 +69,8 @@ stricter, is reported too); mu = 0: (sigma_1 - sigma_3) / sigma_3 <= 0.1; locked
 (1 - mu cot beta <= 0): no sliding.  Writes results.json, results.md and
 doc/figures/joint_slip.png; the runtime (wall, and CPU summed over the runs) is printed, and
 the plugin's sha1/mtime is recorded per run (the plugin may be rebuilt during a sweep).
-Default sweeps: 2D 23 runs, about 2 min on 2 cores (113 s CPU); 3D 19 runs, about 6 min
-(about 690 s CPU) on 2 otherwise idle cores.
+Default sweeps: 2D 23 runs, about 2 min on 2 cores (170 s CPU); 3D 29 runs (mu 0.3, 0.5
+and 0.7 at 40-70 deg, both joint positions), about 13 min on 2 otherwise idle cores.
 """
 
 import argparse
@@ -161,8 +161,7 @@ def sweep_cases(dim):
         cases = [(mu, b) for mu in MUS for b in (LOCKED[mu],) + BETAS[2]]
         cases += [(0.0, b) for b in BETAS[2]]
         return [(mu, b, JOFF) for mu, b in cases]
-    cases = [(0.5, b) for b in (LOCKED[0.5],) + BETAS[3]]
-    cases += [(0.3, 60.0), (0.7, 60.0), (0.7, 70.0)]
+    cases = [(0.5, LOCKED[0.5])] + [(mu, b) for mu in (0.3, 0.5, 0.7) for b in BETAS[3]]
     cases += [(0.0, 50.0), (0.0, 60.0)]
     # the locked case once (it does not slide at either offset)
     return [(mu, b, j) for j in JOFFS3 for mu, b in cases if j == JOFF or math.isfinite(jaeger(b, mu))]

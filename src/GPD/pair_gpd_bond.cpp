@@ -739,11 +739,10 @@ template <int D> void PairGPDBond::send_deformation(bool with_losing)
   comm_fields.add(thin, 1, 1);
   if (with_losing) comm_fields.add(losing, 1, 1);
   comm->forward_comm(this, comm_fields.width());
-  const int nall_ = atom->nlocal + atom->nghost;
-  for (int i = atom->nlocal; i < nall_; i++) no_hourglass[i] = fragment[i] || thin[i];
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = atom->nlocal; i < nall; i++) no_hourglass[i] = fragment[i] || thin[i];
   if (params.c_hourglass > 0.0) {
     constexpr int B = gpd::kColumnBlock<D>;
-    const int nall = atom->nlocal + atom->nghost;
     fcolumns.resize((size_t) B * nall);
     for (int i = 0; i < nall; i++) gpd::to_columns<D>(defgrad[i], &fcolumns[(size_t) B * i]);
   }
