@@ -229,6 +229,21 @@ def run_lmp(input_file, cwd, nprocs=1, timeout=300, variables=None, env=None):
 # materials
 # ----------------------------------------------------------------------------
 
+def run_on_ranks(tmp_path, text, ranks=(1, 2), timeout=300):
+    """Run the input `text` in tmp_path/np<N> with N ranks for each N; returns
+    {N: (workdir, subprocess result, log text)}, each run checked to have exited with 0."""
+    runs = {}
+    for nprocs in ranks:
+        wd = pathlib.Path(tmp_path) / f"np{nprocs}"
+        wd.mkdir()
+        (wd / "in.ranks").write_text(text)
+        res = run_lmp("in.ranks", wd, nprocs=nprocs, timeout=timeout)
+        log = (wd / "log.lammps").read_text() if (wd / "log.lammps").exists() else ""
+        assert res.returncode == 0, f"np {nprocs} failed:\n{res.stdout[-2000:]}\n{res.stderr[-2000:]}"
+        runs[nprocs] = (wd, res, log)
+    return runs
+
+
 def write_material(path, name="testrock", rho=2500.0, E=50e9, nu=0.2, units="si",
                    strength="100e6 10 1 0.5", extra_lines=()):
     """Write a one-material file in the rock.gpd format and return its path."""

@@ -67,13 +67,7 @@ def run_both(tmp_path, testrock, dim, n, nsteps, pair_options=""):
     data = gpdtest.write_block_data(tmp_path / "block.data", dim, n, DX, (True, False, False))
     text, dt = scene_input(dim, n, nsteps, mat, data, pair_options)
     out = {}
-    for np_ in (1, 2):
-        wd = tmp_path / f"np{np_}"
-        wd.mkdir()
-        (wd / "in.x").write_text(text)
-        res = gpdtest.run_lmp("in.x", wd, nprocs=np_)
-        log = (wd / "log.lammps").read_text() if (wd / "log.lammps").exists() else ""
-        assert res.returncode == 0, f"np {np_} failed:\n{res.stdout[-2000:]}\n{res.stderr[-2000:]}"
+    for np_, (wd, res, log) in gpdtest.run_on_ranks(tmp_path, text).items():
         assert "ERROR" not in res.stdout + log
         if np_ == 2:
             assert "2 by 1 by 1 MPI processor grid" in log, \

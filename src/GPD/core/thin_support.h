@@ -60,9 +60,8 @@ template <int D> inline int thin_correction_from_shape(const Mat<D> &M, Mat<D> &
   int r = kept_directions<D>(M, kFragmentConditionLimit, basis, values);
   L.setZero();
   if (r == D) {
-    // the singular-value test of correction_from_shape() refused it: at the limit to round-off;
-    // drop the weakest direction (the last kept one has the smallest |eigenvalue| in turn order
-    // only by chance, so find it)
+    // correction_from_shape()'s singular-value test refused M, this test keeps every direction:
+    // M is at the limit to round-off; drop its weakest direction
     int weakest = 0;
     for (int k = 1; k < D; k++)
       if (std::abs(values[k]) < std::abs(values[weakest])) weakest = k;
