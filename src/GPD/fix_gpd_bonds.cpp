@@ -28,7 +28,7 @@ using namespace FixConst;
 namespace {
 constexpr const char *STORE_ID = "GPD_BONDS";
 // restart layout version: refuse files of another layout with a message
-constexpr double RESTART_VERSION = 3.0;    // 3: + the released energy
+constexpr double RESTART_VERSION = 4.0;    // 3: + the released energy; 4: bond lengths, not vectors
 // state bit of the atoms the store has seen: set when the bonds are made and for atoms read
 // from a restart file; an atom without it appeared after the bonds were made (client flags
 // use bits 0..29)
@@ -38,7 +38,7 @@ constexpr int SEEN_BIT = 1 << 30;
 FixGPDBonds::FixGPDBonds(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), bonds_created(false), configured(false), cutoff(0.0), list(nullptr), grown(0), bond_grown(0), stamp(0),
     prd0{0.0, 0.0, 0.0}, nbroken{0.0, 0.0, 0.0}, uncommitted{0.0, 0.0, 0.0}, any_deferred(false), maxbond(0), npartner(nullptr),
-    partner(nullptr), ref(nullptr), bits(nullptr), state(nullptr), x0(nullptr)
+    partner(nullptr), len(nullptr), bits(nullptr), state(nullptr), x0(nullptr)
 {
   if (narg != 3 || strcmp(arg[0], STORE_ID) != 0)
     error->all(FLERR, "Fix {} is created by pair_style gpd/bond; do not define it in an input", style);
@@ -61,7 +61,7 @@ FixGPDBonds::~FixGPDBonds()
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(npartner);
   memory->destroy(partner);
-  memory->destroy(ref);
+  memory->destroy(len);
   memory->destroy(bits);
   memory->destroy(state);
   memory->destroy(x0);
@@ -122,8 +122,10 @@ void FixGPDBonds::setup_post_neighbor()
 
 void FixGPDBonds::post_neighbor()
 {
-  // exchange, sorting and new ghosts happen only on reneighbouring steps
+  // exchange, sorting and new ghosts happen only on reneighbouring steps; the ghosts'
+  // reference positions give X_ij of bonds to them (core/bond_table.h)
   ++stamp;
+  if (bonds_created) communicate_reference();
   build_index();
 }
 
@@ -216,9 +218,21 @@ gpd::BondTable FixGPDBonds::table() const
   t.slots = maxbond;
   t.count = npartner;
   t.partner = index.data();
-  t.ref = maxbond > 0 && ref ? ref[0] : nullptr;
+  t.dim = domain->dimension;
+  t.length = maxbond > 0 && len ? len[0] : nullptr;
+  t.x0 = x0 ? x0[0] : nullptr;
+  const int periodic[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
+  for (int d = 0; d < 3; d++) t.period[d] = periodic[d] && d < t.dim ? prd0[d] : 0.0;
   t.bits = maxbond > 0 && bits ? bits[0] : nullptr;
   return t;
+}
+
+bool FixGPDBonds::reference_vector(int i, int k, double *X) const
+{
+  if (partner_index(i, k) < 0) return false;
+  const gpd::Vec<3> e = table().X(i, k);
+  for (int d = 0; d < 3; d++) X[d] = e[d];
+  return true;
 }
 
 /* ----------------------------------------------------------------------
@@ -304,7 +318,7 @@ void FixGPDBonds::create_bonds()
     npartner[i] = (int) found[i].size();
     for (int k = 0; k < npartner[i]; k++) {
       partner[i][k] = found[i][k].tag;
-      for (int d = 0; d < 3; d++) ref[i][3 * k + d] = found[i][k].d[d];
+      len[i][k] = gpd::reference_length(found[i][k].d);
       bits[i][k] = gpd::bond_bits::kIntact;
     }
     state[i] = changed | SEEN_BIT;
@@ -364,14 +378,14 @@ void FixGPDBonds::check_bonds()
         }
         continue;
       }
-      double mismatch = 0.0, len = 0.0;
+      double e[3] = {0.0, 0.0, 0.0};
       for (int d = 0; d < dim; d++) {
-        double e = x0[j][d] - x0[i][d] - ref[i][3 * k + d];
-        if (periodic[d]) e = gpd::minimum_image_component(e, prd0[d]);
-        mismatch += e * e;
-        len += ref[i][3 * k + d] * ref[i][3 * k + d];
+        e[d] = x0[j][d] - x0[i][d];
+        if (periodic[d]) e[d] = gpd::minimum_image_component(e[d], prd0[d]);
       }
-      if (mismatch > 1.0e-12 * len) {
+      // a partner renumbered to another atom lies at another distance (only a symmetry of
+      // the lattice that maps every bond of every atom onto one of the same length escapes)
+      if (std::fabs(gpd::reference_length(e) - len[i][k]) > 1.0e-6 * len[i][k]) {
         bad = 2;
         bad_i = tag[i];
         bad_j = partner[i][k];
@@ -598,12 +612,12 @@ void FixGPDBonds::resize_slots(int newmax)
   if (newmax == maxbond) return;
   maxbond = newmax;
   memory->destroy(partner);
-  memory->destroy(ref);
+  memory->destroy(len);
   memory->destroy(bits);
   bond_grown = std::max(std::min(grown, atom->nlocal + 1), 1);
   const int rows = bond_grown;
   memory->create(partner, rows, maxbond, "gpd/bonds:partner");
-  memory->create(ref, rows, 3 * maxbond, "gpd/bonds:ref");
+  memory->create(len, rows, maxbond, "gpd/bonds:len");
   memory->create(bits, rows, maxbond, "gpd/bonds:bits");
   for (Column &c : columns)
     if (c.per_bond) allocate_column(c, rows);
@@ -728,7 +742,7 @@ void FixGPDBonds::ensure_bond_rows(int n)
   if (n <= bond_grown || maxbond <= 0) return;
   const int rows = std::min(std::max(n, bond_grown + bond_grown / 4 + 16), std::max(grown, n));
   memory->grow(partner, rows, maxbond, "gpd/bonds:partner");
-  memory->grow(ref, rows, 3 * maxbond, "gpd/bonds:ref");
+  memory->grow(len, rows, maxbond, "gpd/bonds:len");
   memory->grow(bits, rows, maxbond, "gpd/bonds:bits");
   for (Column &c : columns) {
     if (!c.per_bond) continue;
@@ -750,7 +764,7 @@ void FixGPDBonds::copy_arrays(int i, int j, int)
   const int n = npartner[i];
   if (n > 0) {
     std::memcpy(partner[j], partner[i], n * sizeof(tagint));
-    std::memcpy(ref[j], ref[i], 3 * n * sizeof(double));
+    std::memcpy(len[j], len[i], n * sizeof(double));
     std::memcpy(bits[j], bits[i], n * sizeof(int));
   }
   for (Column &c : columns) {
@@ -763,7 +777,7 @@ int FixGPDBonds::per_atom_values(int nbond) const
 {
   int atom_cols = 0, bond_cols = 0;
   for (const Column &c : columns) (c.per_bond ? bond_cols : atom_cols) += c.width;
-  return 2 + 3 + atom_cols + nbond * (5 + bond_cols);
+  return 2 + 3 + atom_cols + nbond * (3 + bond_cols);
 }
 
 int FixGPDBonds::pack_atom(int i, double *buf) const
@@ -777,9 +791,7 @@ int FixGPDBonds::pack_atom(int i, double *buf) const
       for (int q = 0; q < c.width; q++) buf[m++] = c.data[i][q];
   for (int k = 0; k < npartner[i]; k++) {
     buf[m++] = ubuf(partner[i][k]).d;
-    buf[m++] = ref[i][3 * k];
-    buf[m++] = ref[i][3 * k + 1];
-    buf[m++] = ref[i][3 * k + 2];
+    buf[m++] = len[i][k];
     buf[m++] = bits[i][k];
     for (const Column &c : columns)
       if (c.per_bond)
@@ -803,9 +815,7 @@ int FixGPDBonds::unpack_atom(int i, const double *buf)
                npartner[i], maxbond);
   for (int k = 0; k < npartner[i]; k++) {
     partner[i][k] = (tagint) ubuf(buf[m++]).i;
-    ref[i][3 * k] = buf[m++];
-    ref[i][3 * k + 1] = buf[m++];
-    ref[i][3 * k + 2] = buf[m++];
+    len[i][k] = buf[m++];
     bits[i][k] = (int) buf[m++];
     if (bits[i][k] & gpd::bond_bits::kPending) any_deferred = true;
     for (Column &c : columns)
@@ -880,7 +890,7 @@ double FixGPDBonds::memory_usage()
   for (const Column &c : columns) (c.per_bond ? bond_cols : atom_cols) += c.width;
   const double rows = grown;
   double bytes = rows * (2.0 * sizeof(int) + (3.0 + atom_cols) * sizeof(double));
-  bytes += (double) bond_grown * maxbond * (sizeof(tagint) + sizeof(int) + (3.0 + bond_cols) * sizeof(double));
+  bytes += (double) bond_grown * maxbond * (sizeof(tagint) + sizeof(int) + (1.0 + bond_cols) * sizeof(double));
   bytes += (double) index.capacity() * sizeof(int);
   return bytes;
 }

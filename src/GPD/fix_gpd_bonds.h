@@ -84,8 +84,12 @@ class FixGPDBonds : public Fix {
   int bonds_of(int i) const { return npartner[i]; }
   tagint partner_tag(int i, int k) const { return partner[i][k]; }
   int partner_index(int i, int k) const { return index[(size_t) i * maxbond + k]; }
-  const double *reference_vector(int i, int k) const { return &ref[i][3 * k]; }
+  // X_ij of bond k of local atom i (3 values, z = 0 in 2D) from the reference positions: false
+  // if its partner is not known here
+  bool reference_vector(int i, int k, double *X) const;
+  double reference_length(int i, int k) const { return len[i][k]; }
   const double *reference_position(int i) const { return x0[i]; }    // local and ghost
+  const double *reference_box() const { return prd0; }    // box lengths when the bonds were made
   int bond_bits(int i, int k) const { return bits[i][k]; }
   bool intact(int i, int k) const { return bits[i][k] & gpd::bond_bits::kIntact; }
   void set_bond_bits(int i, int k, int set, int clear) { bits[i][k] = (bits[i][k] | set) & ~clear; }
@@ -169,7 +173,7 @@ class FixGPDBonds : public Fix {
   int maxbond;    // slots per atom, the same on every rank
   int *npartner;
   tagint **partner;
-  double **ref;    // X_ij, 3 values per slot (z = 0 in 2D)
+  double **len;    // |X_ij| per slot (X_ij itself comes from the reference positions x0)
   int **bits;      // gpd::bond_bits
   int *state;      // flags
   double **x0;     // reference position (unwrapped, at bond creation), local + ghost

@@ -383,9 +383,11 @@ double FixGPDDamage::automatic_cone()
   for (int i = 0; i < nlocal; i++) {
     if (!qualifies(i) || (stride > 1 && tag[i] % stride != 0)) continue;
     dirs.clear();
-    for (int k = 0; k < bonds->bonds_of(i); k++)
-      for (int d = 0; d < 3; d++) dirs.push_back(bonds->reference_vector(i, k)[d]);
-    worst_local = std::max(worst_local, gpd::plane_covering_angle(dirs.data(), bonds->bonds_of(i), dim));
+    for (int k = 0; k < bonds->bonds_of(i); k++) {
+      double X[3];
+      if (bonds->reference_vector(i, k, X)) dirs.insert(dirs.end(), X, X + 3);
+    }
+    worst_local = std::max(worst_local, gpd::plane_covering_angle(dirs.data(), (int) dirs.size() / 3, dim));
   }
   MPI_Allreduce(&worst_local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
   return worst;
@@ -421,9 +423,10 @@ void FixGPDDamage::apply_flaws()
       const bool lower = tag[i] < tj;
       const int j = lower ? i : atom->map(tj);
       if (j < 0) error->one(FLERR, "fix gpd/damage: bond partner {} of atom {} is not known here", tj, tag[i]);
-      double P[3], Q[3];
-      gpd::bond_reference_segment(lower, bonds->reference_position(i), bonds->reference_position(j),
-                                  bonds->reference_vector(i, k), P, Q);
+      double P[3], Q[3], X[3];
+      if (!bonds->reference_vector(i, k, X))
+        error->one(FLERR, "fix gpd/damage: bond partner {} of atom {} is not known here", tj, tag[i]);
+      gpd::bond_reference_segment(lower, bonds->reference_position(i), bonds->reference_position(j), X, P, Q);
       const int cut = gpd::first_crossed_flaw(flaws, P, Q, on_flaw);
       if (cut < 0) continue;
       bonds->break_bond(i, k, gpd::BreakReason::Flaw);

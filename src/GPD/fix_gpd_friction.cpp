@@ -550,6 +550,7 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
     if (pass == 1) fcontact[i][0] = fcontact[i][1] = fcontact[i][2] = 0.0;
   }
   const GPDSolidState solid = pair->state();
+  const gpd::BondTable table = bonds->table();
   const double *faces = col_face >= 0 ? bonds->bond_column(col_face) : nullptr;
   auto relative_velocity = [&](int i, int j) {
     Vec w;
@@ -565,8 +566,9 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
       if (bonds->intact(i, k)) continue;
       const int j = bonds->partner_index(i, k);
       if (j < 0 || !(mask[j] & groupbit)) continue;
-      const double *Xr = bonds->reference_vector(i, k);
-      const Vec X = Eigen::Map<const Vec>(Xr);
+      const gpd::Vec<3> X3 = table.X(i, k);
+      const double *Xr = X3.data();
+      const Vec X = X3.head<D>();
       const Vec xij = gpd::bond_vector<D>(x[0], i, j);
       const Vec w = relative_velocity(i, j);
       const double r0 = gpd::reference_length(Xr);

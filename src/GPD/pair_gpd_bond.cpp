@@ -68,7 +68,7 @@ constexpr long long MAX_MATERIAL_FILE_BYTES = 16LL << 20;
 PairGPDBond::PairGPDBond(LAMMPS *lmp) :
     Pair(lmp), bonds(nullptr), col_correction(-1), col_stiffness(-1), stale_mask(0), fragment_mask(0), thin_mask(0),
     dt_stable(0.0), state_ready(false), bonds_made(false), masses_checked(false), restart_h(0.0), nmax(0),
-    defgrad(nullptr), astress(nullptr), fragment(nullptr), thin(nullptr), no_hourglass(nullptr), losing(nullptr), measure(nullptr), cache_stamp(-1), cache_nlocal(-1)
+    defgrad(nullptr), astress(nullptr), fragment(nullptr), thin(nullptr), no_hourglass(nullptr), losing(nullptr), measure(nullptr), x0frame(nullptr), cache_stamp(-1), cache_nlocal(-1)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -90,6 +90,7 @@ PairGPDBond::~PairGPDBond()
   memory->destroy(no_hourglass);
   memory->destroy(losing);
   memory->destroy(measure);
+  memory->destroy(x0frame);
 }
 
 PairGPDBond *PairGPDBond::find(LAMMPS *lmp)
@@ -460,13 +461,11 @@ void PairGPDBond::check_masses()
   double info[4] = {0.0, 0.0, 0.0, 0.0};    // mass, lattice mass, spacing, type
   for (int i = 0; i < atom->nlocal; i++) {
     if (!solid->has_material(type[i]) || bonds->bonds_of(i) == 0) continue;
-    double d2 = 0.0;
+    double spacing = 0.0;
     for (int k = 0; k < bonds->bonds_of(i); k++) {
-      const double *r = bonds->reference_vector(i, k);
-      const double l2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-      if (k == 0 || l2 < d2) d2 = l2;
+      const double r0 = bonds->reference_length(i, k);
+      if (k == 0 || r0 < spacing) spacing = r0;
     }
-    const double spacing = std::sqrt(d2);
     const double expected = solid->lattice_mass(type[i], spacing);
     if (gpd::mass_matches_spacing(mass_of(i), expected)) continue;
     ++nbad_local;
@@ -518,6 +517,7 @@ void PairGPDBond::grow_work_arrays()
   memory->destroy(no_hourglass);
   memory->destroy(losing);
   memory->destroy(measure);
+  memory->destroy(x0frame);
   memory->create(defgrad, nmax, 9, "pair:gpd_defgrad");
   memory->create(astress, nmax, 9, "pair:gpd_astress");
   memory->create(fragment, nmax, "pair:gpd_fragment");
@@ -525,6 +525,7 @@ void PairGPDBond::grow_work_arrays()
   memory->create(no_hourglass, nmax, "pair:gpd_no_hourglass");
   memory->create(losing, nmax, "pair:gpd_losing");
   memory->create(measure, nmax, "pair:gpd_measure");
+  memory->create(x0frame, nmax, 3, "pair:gpd_x0frame");
   cache_stamp = -1;
 }
 
@@ -546,7 +547,6 @@ void PairGPDBond::resize_rows(int nlocal, int D)
   row_count.resize(nlocal);
   row_partner.resize(n);
   row_g.resize(n * D + 1);    // + 1: a four-lane load of the last 3-vector reads one more
-  row_X.resize(n * D + 1);
   row_k.resize(n);
   row_constants.resize((size_t) nlocal * (D == 2 ? gpd::kRowConstants<2> : gpd::kRowConstants<3>));
 }
@@ -567,7 +567,6 @@ gpd::ActiveBondRows PairGPDBond::writable_rows()
   r.count = row_count.data();
   r.partner = row_partner.data();
   r.g = row_g.data();
-  r.X = row_X.data();
   r.k = row_k.data();
   r.constants = row_constants.data();
   return r;
@@ -581,9 +580,9 @@ gpd::ActiveBonds PairGPDBond::rows() const
   a.count = r.count;
   a.partner = r.partner;
   a.g = r.g;
-  a.X = r.X;
   a.k = r.k;
   a.constants = r.constants;
+  a.x0 = x0frame ? x0frame[0] : nullptr;
   return a;
 }
 
@@ -593,7 +592,7 @@ template <int D> void PairGPDBond::build_row(const gpd::BondTable &t, int i)
   const int *type = atom->type;
   gpd::build_row<D>(t, i, writable_rows(), [&](int k, int j, double *g, double &kw) {
     const double r0 = t.ref_length(i, k);
-    gpd::kernel_gradient_weighted<D>(solid->kernel(), measure[j], t.X(i, k), r0, g);
+    gpd::kernel_gradient_weighted<D>(solid->kernel(), measure[j], t.X(i, k).data(), r0, g);
     kw = solid->hourglass_stiffness(type[i], type[j], measure[i], measure[j], r0);
   });
 }
@@ -609,6 +608,7 @@ template <int D> void PairGPDBond::rebuild_cache()
   const int nthreads = threads();
   (void) nthreads;
   for (int i = 0; i < nall; i++) measure[i] = solid->measure(mass_of(i), type[i]);
+  update_reference_frame();
   resize_rows(nlocal, D);
   const gpd::BondTable t = bonds->table();
 #if defined(_OPENMP)
@@ -617,6 +617,27 @@ template <int D> void PairGPDBond::rebuild_cache()
   for (int i = 0; i < nlocal; i++) build_row<D>(t, i);
   cache_nlocal = nlocal;
   cache_stamp = bonds->topology_stamp();
+}
+
+// x0frame of every local and ghost atom: its reference position (unwrapped, when the bonds
+// were made) moved by the periodic images that x has been moved by, in the box lengths the
+// bonds were made in: -image prd0 for local atoms, and the ghosts get their owner's shifted
+// as LAMMPS shifts x. Then x0_j - x0_i is X_ij for the image j the bond sees (exactly the
+// stored value in a direction that is not periodic).
+void PairGPDBond::update_reference_frame()
+{
+  const double *x0 = bonds->reference_position(0);
+  const double *prd0 = bonds->reference_box();
+  const imageint *image = atom->image;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) {
+    const int shift[3] = {(int) (image[i] & IMGMASK) - IMGMAX, (int) (image[i] >> IMGBITS & IMGMASK) - IMGMAX,
+                          (int) (image[i] >> IMG2BITS) - IMGMAX};
+    for (int d = 0; d < 3; d++) x0frame[i][d] = shift[d] == 0 ? x0[3 * i + d] : x0[3 * i + d] - shift[d] * prd0[d];
+  }
+  sending_frame = true;
+  comm->forward_comm(this, 3);
+  sending_frame = false;
 }
 
 // L_i = M_i^-1 and g_i = 1 - D_i^f for particles whose bonds changed (eqs. 4, 10c), with
@@ -1003,14 +1024,27 @@ void PairGPDBond::inverted_particle(int i, double J, bool inverted)
 
 /* ---------------------------------------------------------------------- */
 
-int PairGPDBond::pack_forward_comm(int n, int *list, double *buf, int, int *)
+int PairGPDBond::pack_forward_comm(int n, int *list, double *buf, int pbc_flag, int *pbc)
 {
-  return comm_fields.pack(n, list, buf);
+  if (!sending_frame) return comm_fields.pack(n, list, buf);
+  const double *prd0 = bonds->reference_box();
+  int m = 0;
+  for (int ii = 0; ii < n; ii++) {
+    const double *x0 = x0frame[list[ii]];
+    for (int d = 0; d < 3; d++) buf[m++] = pbc_flag && pbc[d] ? x0[d] + pbc[d] * prd0[d] : x0[d];
+  }
+  return m;
 }
 
 void PairGPDBond::unpack_forward_comm(int n, int first, double *buf)
 {
-  comm_fields.unpack(n, first, buf);
+  if (!sending_frame) {
+    comm_fields.unpack(n, first, buf);
+    return;
+  }
+  int m = 0;
+  for (int i = first; i < first + n; i++)
+    for (int d = 0; d < 3; d++) x0frame[i][d] = buf[m++];
 }
 
 /* ---------------------------------------------------------------------- */
@@ -1166,9 +1200,9 @@ void PairGPDBond::read_restart(FILE *fp)
 
 double PairGPDBond::memory_usage()
 {
-  double bytes = (double) nmax * ((9 + 9 + 1) * sizeof(double) + 2 * sizeof(int));
+  double bytes = (double) nmax * ((9 + 9 + 1 + 3) * sizeof(double) + 4 * sizeof(int));
   bytes += (double) (row_count.capacity() + row_partner.capacity()) * sizeof(int);
-  bytes += (double) (row_g.capacity() + row_X.capacity() + row_k.capacity() + row_constants.capacity()) * sizeof(double);
+  bytes += (double) (row_g.capacity() + row_k.capacity() + row_constants.capacity()) * sizeof(double);
   bytes += (double) (particle_energy.capacity() + particle_virial.capacity() + energy_before.capacity()) * sizeof(double);
   bytes += (double) (break_atoms.capacity() + release_set.capacity()) * sizeof(int) + (double) in_release.capacity();
   bytes += (double) (fcolumns.capacity() + acolumns.capacity() + cauchy_local.capacity()) * sizeof(double);

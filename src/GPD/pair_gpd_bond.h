@@ -111,6 +111,8 @@ class PairGPDBond : public Pair {
   int *no_hourglass;   // fragment or thin: no hourglass term on their bonds
   int *losing;         // 1 for atoms whose deferred breaks are applied at this step
   double *measure;     // kernel measure of each particle
+  double **x0frame;    // reference position in the frame of x (its periodic image), for X_ij
+  bool sending_frame = false;    // the forward communication sends x0frame, shifted as x
   GPDCommFields comm_fields;
 
   // rows of active bonds of the local atoms (core/bond_loops.h), rebuilt when partners'
@@ -118,7 +120,6 @@ class PairGPDBond : public Pair {
   int cache_stamp, cache_nlocal;
   std::vector<int> row_count, row_partner;
   std::vector<double> row_g;            // g_ij = V_j gradW(X_ij), D per entry
-  std::vector<double> row_X;            // X_ij, D per entry
   std::vector<double> row_k;            // hourglass stiffness k_ij
   std::vector<double> row_constants;    // s_i, b_i, S_i
   std::vector<double> particle_energy, particle_virial;    // per local particle, summed in order
@@ -136,6 +137,7 @@ class PairGPDBond : public Pair {
   void allocate();
   void grow_work_arrays();
   template <int D> void rebuild_cache();
+  void update_reference_frame();
   template <int D> void update_corrections();
   template <int D> void compute_dim();
   template <int D> void energy_before_breaks();

@@ -19,7 +19,7 @@ template <int D> struct BondCloud {
   std::vector<double> measure;    // kernel measures V_i
   int slots = 0;
   std::vector<int> count, partner, bits;
-  std::vector<double> ref, g;
+  std::vector<double> ref, length, x0, g;    // ref: X_ij per slot, 3 values (for the tests)
 
   // broken(i, j): the bond i-j is created broken (symmetric predicate expected)
   BondCloud(const std::vector<gpd::Vec<D>> &pts, const std::vector<double> &V, const gpd::Kernel &W,
@@ -36,6 +36,10 @@ template <int D> struct BondCloud {
     partner.assign((size_t) n * slots, -1);
     bits.assign((size_t) n * slots, 0);
     ref.assign((size_t) n * slots * 3, 0.0);
+    length.assign((size_t) n * slots, 0.0);
+    x0.assign((size_t) n * 3, 0.0);
+    for (int i = 0; i < n; ++i)
+      for (int d = 0; d < D; ++d) x0[3 * i + d] = X[i][d];
     g.assign((size_t) n * slots * D, 0.0);
     for (int i = 0; i < n; ++i) {
       count[i] = (int) nb[i].size();
@@ -45,6 +49,7 @@ template <int D> struct BondCloud {
         partner[s] = j;
         bits[s] = (broken && broken(i, j)) ? gpd::bond_bits::kBrokenTension : gpd::bond_bits::kIntact;
         for (int d = 0; d < D; ++d) ref[3 * s + d] = X[j][d] - X[i][d];
+        length[s] = gpd::reference_length(&ref[3 * s]);
         gpd::kernel_gradient_weighted<D>(W, V[j], &ref[3 * s], gpd::reference_length(&ref[3 * s]), &g[D * s]);
       }
     }
@@ -56,7 +61,9 @@ template <int D> struct BondCloud {
     t.slots = slots;
     t.count = count.data();
     t.partner = partner.data();
-    t.ref = ref.data();
+    t.dim = D;
+    t.length = length.data();
+    t.x0 = x0.data();
     t.bits = bits.data();
     return t;
   }

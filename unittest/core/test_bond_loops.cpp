@@ -25,7 +25,7 @@ template <int D> struct Scene {
   std::vector<double> Fc, Ac;                 // padded columns
   std::vector<int> fragment;
   std::vector<int> count, partner;
-  std::vector<double> g, X, k, constants;
+  std::vector<double> g, k, constants;
   gpd::ActiveBonds rows;
 
   explicit Scene(unsigned seed, double k_scale = 1.0)
@@ -82,16 +82,15 @@ template <int D> struct Scene {
     count.assign(np, 0);
     partner.assign(entries, -1);
     g.assign(entries * D + 1, 0.0);
-    X.assign(entries * D + 1, 0.0);
     k.assign(entries, 0.0);
     constants.assign((size_t) np * gpd::kRowConstants<D>, 0.0);
-    gpd::ActiveBondRows w{t.slots, count.data(), partner.data(), g.data(), X.data(), k.data(), constants.data()};
+    gpd::ActiveBondRows w{t.slots, count.data(), partner.data(), g.data(), k.data(), constants.data()};
     for (int i = 0; i < np; i++)
       gpd::build_row<D>(t, i, w, [&](int q, int, double *gi, double &kw) {
         for (int d = 0; d < D; d++) gi[d] = cloud->g[D * t.slot(i, q) + d];
         kw = k_slot[t.slot(i, q)];
       });
-    rows = gpd::ActiveBonds{t.slots, count.data(), partner.data(), g.data(), X.data(), k.data(), constants.data()};
+    rows = gpd::ActiveBonds{t.slots, count.data(), partner.data(), g.data(), k.data(), constants.data(), cloud->x0.data()};
   }
   int size() const { return (int) pts.size(); }
 };

@@ -13,6 +13,9 @@
 //
 // Data: compact rows of the active bonds (intact, partner known) of each local particle,
 // in the order of the bond slots, flat arrays (no pointers to chase, no virtual calls).
+// X_ij is not stored in the rows: it is x0_j - x0_i from the reference positions x0 of the
+// particles in the frame of their current positions (the same periodic image as x: the
+// pair shifts them as LAMMPS shifts x), so the loops stream 24 bytes less per bond.
 // The loops are written once over a small vector type P ("pack"): D doubles as plain
 // scalars, or a hardware vector (2 lanes of SSE2 in 2D, 4 of AVX2 in 3D, the fourth lane
 // zero). The matrices gathered from the partners (F_j, A_j) are kept as columns padded to
@@ -41,20 +44,20 @@ struct ActiveBonds {
   const int *count = nullptr;      // active bonds of particle i
   const int *partner = nullptr;    // per row entry: local or ghost index of the partner
   const double *g = nullptr;       // per row entry: g_ij = V_j grad W(X_ij), D values
-  const double *X = nullptr;       // per row entry: X_ij, D values
   const double *k = nullptr;       // per row entry: hourglass stiffness k_ij
   const double *constants = nullptr;    // per particle: kRowConstants<D> values
+  const double *x0 = nullptr;      // per particle (local and ghost): reference position in the
+                                   // frame of x, 3 values; X_ij = x0_j - x0_i
   std::size_t row(int i) const { return (std::size_t) i * slots; }
 };
 
-// Writable view of the same arrays, for building rows. g and X need one double beyond the
-// last entry (a 4-lane load of the last 3-vector reads it; it is never used).
+// Writable view of the same arrays, for building rows. g needs one double beyond the last
+// entry (a 4-lane load of the last 3-vector reads it; it is never used).
 struct ActiveBondRows {
   int slots = 0;
   int *count = nullptr;
   int *partner = nullptr;
   double *g = nullptr;
-  double *X = nullptr;
   double *k = nullptr;
   double *constants = nullptr;
 };
@@ -76,11 +79,7 @@ inline void build_row(const BondTable &t, int i, const ActiveBondRows &r, Weight
     double *g = r.g + D * to;
     double kw = 0.0;
     weights(kk, j, g, kw);
-    const double *X = t.X(i, kk);
-    for (int a = 0; a < D; a++) {
-      r.X[D * to + a] = X[a];
-      s[a] += g[a];
-    }
+    for (int a = 0; a < D; a++) s[a] += g[a];
     r.k[to] = kw;
     n++;
   }
@@ -95,14 +94,25 @@ template <int D> inline void to_columns(const double *block, double *columns)
     for (int l = 0; l < L; l++) columns[L * c + l] = l < D ? block[D * l + c] : 0.0;
 }
 
+// X_ij of row entry m of particle i (D values): x0_j - x0_i
+template <int D> inline void row_reference_vector(const ActiveBonds &a, int i, int m, double *X)
+{
+  const double *x0i = a.x0 + 3 * (std::size_t) i;
+  const double *x0j = a.x0 + 3 * (std::size_t) a.partner[a.row(i) + m];
+  for (int p = 0; p < D; p++) X[p] = x0j[p] - x0i[p];
+}
+
 // Shape matrix M_i = sum_j g_ij (x) X_ij of eq. 4 (row-major D x D).
 template <int D> inline void row_shape_matrix(const ActiveBonds &a, int i, double *M)
 {
   double acc[D * D] = {};
   const std::size_t r = a.row(i);
-  for (int m = 0; m < a.count[i]; m++)
+  for (int m = 0; m < a.count[i]; m++) {
+    double X[D];
+    row_reference_vector<D>(a, i, m, X);
     for (int p = 0; p < D; p++)
-      for (int q = 0; q < D; q++) acc[D * p + q] += a.g[D * (r + m) + p] * a.X[D * (r + m) + q];
+      for (int q = 0; q < D; q++) acc[D * p + q] += a.g[D * (r + m) + p] * X[q];
+  }
   for (int c = 0; c < D * D; c++) M[c] = acc[c];
 }
 
@@ -239,17 +249,17 @@ GPD_ALWAYS_INLINE double hourglass_pass_with(const ActiveBonds &a, const double 
   double energy = 0.0;
   const double *xi = x + 3 * (std::size_t) i;
   const P xiv = pack_point<P, D>(xi);
+  const P x0iv = pack_point<P, D>(a.x0 + 3 * (std::size_t) i);
   for (int c = 0; c < D; c++) Fi[c] = pack_column<P>(Fc + (std::size_t) B * i + L * c);
   const std::size_t r = a.row(i);
   const int n = a.count[i];
   const int *jj = a.partner + r;
-  const double *X = a.X + D * r;
   const double *k = a.k + r;
   for (int m = 0; m < n; m++) {
     const int j = jj[m];
     if (fragment[j]) continue;    // no hourglass term across a free fragment
     const double kw = k[m];
-    const double *Xm = X + D * m;
+    const P Xm = pack_point<P, D>(a.x0 + 3 * (std::size_t) j) - x0iv;    // X_ij
     const double *Fj = Fc + (std::size_t) B * j;
     P fx = Xm[0] * (Fi[0] + pack_column<P>(Fj));
     for (int c = 1; c < D; c++) fx += Xm[c] * (Fi[c] + pack_column<P>(Fj + L * c));
@@ -330,7 +340,9 @@ inline void bond_force(const ActiveBonds &a, const double *x, const double *Fc, 
   constexpr int B = kColumnBlock<D>;
   const std::size_t s = a.row(i) + m;
   const int j = a.partner[s];
-  const double *g = a.g + D * s, *X = a.X + D * s;
+  const double *g = a.g + D * s;
+  double X[D];
+  row_reference_vector<D>(a, i, m, X);
   const double *Ai = Ac + (std::size_t) B * i, *Aj = Ac + (std::size_t) B * j;
   const double *Fi = Fc + (std::size_t) B * i, *Fj = Fc + (std::size_t) B * j;
   const bool hg = !fragment[i] && !fragment[j] && a.k[s] != 0.0;    // as in pass 2

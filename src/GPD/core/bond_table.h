@@ -5,6 +5,7 @@
 #ifndef GPD_CORE_BOND_TABLE_H
 #define GPD_CORE_BOND_TABLE_H
 
+#include "geometry.h"
 #include "types.h"
 
 #include <cmath>
@@ -41,9 +42,12 @@ inline double reference_length(const double *X)
 
 struct BondTable {
   int slots = 0;                   // bond slots per particle (the same for all)
+  int dim = 3;                     // X_ij has dim components, z = 0 in 2D
   const int *count = nullptr;      // number of bonds of particle i
   const int *partner = nullptr;    // per slot: index of the partner image (local or ghost), -1 if unknown
-  const double *ref = nullptr;     // per slot: X_ij, 3 values (z = 0 in 2D), exact negatives on the two sides
+  const double *length = nullptr;  // per slot: |X_ij|, the reference length
+  const double *x0 = nullptr;      // per particle (local and ghost): reference position, 3 values, unwrapped
+  double period[3] = {0.0, 0.0, 0.0};    // box length of each periodic direction at bond creation, 0: not periodic
   const int *bits = nullptr;       // per slot: bond_bits
 
   std::size_t slot(int i, int k) const { return (std::size_t) i * slots + k; }
@@ -52,9 +56,21 @@ struct BondTable {
   int bits_of(int i, int k) const { return bits[slot(i, k)]; }
   bool intact(int i, int k) const { return bits[slot(i, k)] & bond_bits::kIntact; }
   bool flaw(int i, int k) const { return bits[slot(i, k)] & bond_bits::kFlaw; }
-  const double *X(int i, int k) const { return ref + 3 * slot(i, k); }
-  template <int D> Vec<D> X_vec(int i, int k) const { return Eigen::Map<const Vec<D>>(X(i, k)); }
-  double ref_length(int i, int k) const { return reference_length(X(i, k)); }
+  // X_ij of a bond whose partner is known (3 values, z = 0 in 2D): the minimum image of the
+  // difference of the reference positions, as the bond was created (exact negatives on the
+  // two sides; the same bits as when it was made)
+  Vec<3> X(int i, int k) const
+  {
+    const double *a = x0 + 3 * (std::size_t) i, *b = x0 + 3 * (std::size_t) partner_of(i, k);
+    Vec<3> e = Vec<3>::Zero();
+    for (int d = 0; d < dim; d++) {
+      e[d] = b[d] - a[d];
+      if (period[d] > 0.0) e[d] = minimum_image_component(e[d], period[d]);
+    }
+    return e;
+  }
+  template <int D> Vec<D> X_vec(int i, int k) const { return X(i, k).template head<D>(); }
+  double ref_length(int i, int k) const { return length[slot(i, k)]; }
   // an intact bond whose partner is known: it enters the sums of the solid
   bool active(int i, int k) const { return intact(i, k) && partner_of(i, k) >= 0; }
 };
