@@ -534,6 +534,7 @@ void FixGPDBonds::allocate_column(Column &c, int nrows)
   const int w = c.per_bond ? c.width * maxbond : c.width;
   if (c.per_bond) nrows = bond_grown;
   memory->destroy(c.data);
+  if (c.per_bond) return;    // made at the first write (writable_bond_column)
   if (w > 0 && nrows > 0) {
     memory->create(c.data, nrows, w, "gpd/bonds:column");
     for (int i = 0; i < nrows; i++)
@@ -592,6 +593,22 @@ int FixGPDBonds::find_column(const std::string &name) const
 double *FixGPDBonds::bond_column(int id) const
 {
   return columns[id].data ? columns[id].data[0] : nullptr;
+}
+
+double *FixGPDBonds::writable_bond_column(int id)
+{
+  make_bond_column(columns[id]);
+  return bond_column(id);
+}
+
+// storage of a per-bond column for the rows of the bond arrays, all zeros
+void FixGPDBonds::make_bond_column(Column &c)
+{
+  const int w = c.width * maxbond;
+  if (c.data || w == 0 || bond_grown == 0) return;
+  memory->create(c.data, bond_grown, w, "gpd/bonds:column");
+  for (int i = 0; i < bond_grown; i++)
+    for (int q = 0; q < w; q++) c.data[i][q] = 0.0;
 }
 
 double *FixGPDBonds::atom_column(int id) const
@@ -745,7 +762,7 @@ void FixGPDBonds::ensure_bond_rows(int n)
   memory->grow(len, rows, maxbond, "gpd/bonds:len");
   memory->grow(bits, rows, maxbond, "gpd/bonds:bits");
   for (Column &c : columns) {
-    if (!c.per_bond) continue;
+    if (!c.per_bond || !c.data) continue;
     const int w = c.width * maxbond;
     if (w == 0) continue;
     memory->grow(c.data, rows, w, "gpd/bonds:column");
@@ -769,7 +786,7 @@ void FixGPDBonds::copy_arrays(int i, int j, int)
   }
   for (Column &c : columns) {
     const int w = c.per_bond ? c.width * n : c.width;
-    if (w > 0) std::memcpy(c.data[j], c.data[i], w * sizeof(double));
+    if (w > 0 && c.data) std::memcpy(c.data[j], c.data[i], w * sizeof(double));
   }
 }
 
@@ -795,7 +812,7 @@ int FixGPDBonds::pack_atom(int i, double *buf) const
     buf[m++] = bits[i][k];
     for (const Column &c : columns)
       if (c.per_bond)
-        for (int q = 0; q < c.width; q++) buf[m++] = c.data[i][c.width * k + q];
+        for (int q = 0; q < c.width; q++) buf[m++] = c.data ? c.data[i][c.width * k + q] : 0.0;
   }
   return m;
 }
@@ -820,7 +837,11 @@ int FixGPDBonds::unpack_atom(int i, const double *buf)
     if (bits[i][k] & gpd::bond_bits::kPending) any_deferred = true;
     for (Column &c : columns)
       if (c.per_bond)
-        for (int q = 0; q < c.width; q++) c.data[i][c.width * k + q] = buf[m++];
+        for (int q = 0; q < c.width; q++) {
+          const double value = buf[m++];
+          if (value != 0.0) make_bond_column(c);
+          if (c.data) c.data[i][c.width * k + q] = value;
+        }
   }
   return m;
 }
@@ -887,7 +908,11 @@ void FixGPDBonds::unpack_forward_comm(int n, int first, double *buf)
 double FixGPDBonds::memory_usage()
 {
   int atom_cols = 0, bond_cols = 0;
-  for (const Column &c : columns) (c.per_bond ? bond_cols : atom_cols) += c.width;
+  for (const Column &c : columns)
+    if (!c.per_bond)
+      atom_cols += c.width;
+    else if (c.data)
+      bond_cols += c.width;
   const double rows = grown;
   double bytes = rows * (2.0 * sizeof(int) + (3.0 + atom_cols) * sizeof(double));
   bytes += (double) bond_grown * maxbond * (sizeof(tagint) + sizeof(int) + (1.0 + bond_cols) * sizeof(double));

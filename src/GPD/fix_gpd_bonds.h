@@ -73,7 +73,11 @@ class FixGPDBonds : public Fix {
   // the atom's bonds are created and when it is read from a restart file
   int add_atom_flag(const std::string &name, bool on_change);
   int find_column(const std::string &name) const;    // -1 if no client registered it
-  double *bond_column(int id) const;    // value c of slot s at [s * width + c]
+  // A per-bond column is all zeros until a client writes it: its storage is made on a rank
+  // at the first writable_bond_column() there (or when an atom with non-zero values arrives),
+  // so an intact body pays nothing for the face normals or cohesive states of its slots.
+  double *bond_column(int id) const;    // value c of slot s at [s * width + c]; nullptr: all zero
+  double *writable_bond_column(int id);
   double *atom_column(int id) const;    // value c of atom i at [i * width + c]
 
   // ---- the bonds
@@ -191,6 +195,7 @@ class FixGPDBonds : public Fix {
   void allocate_column(Column &c, int nrows);
   int change_mask() const;
   int per_atom_values(int nbond) const;
+  void make_bond_column(Column &c);
   int pack_atom(int i, double *buf) const;
   int unpack_atom(int i, const double *buf);
 };

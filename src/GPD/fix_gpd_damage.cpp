@@ -431,7 +431,7 @@ void FixGPDDamage::apply_flaws()
       if (cut < 0) continue;
       bonds->break_bond(i, k, gpd::BreakReason::Flaw);
       // the closed flaw's faces take its plane as their normal (theory §4.4)
-      gpd::flaw_normal(flaws[cut], bonds->bond_column(col_face) + 3 * ((size_t) i * bonds->slots() + k));
+      gpd::flaw_normal(flaws[cut], bonds->writable_bond_column(col_face) + 3 * ((size_t) i * bonds->slots() + k));
       if (lower) cut_by[cut] += 1.0;
     }
   }
@@ -590,7 +590,7 @@ void FixGPDDamage::evaluate()
 
   double **x = atom->x;
   const tagint *tag = atom->tag;
-  double *cohesive = softening ? bonds->bond_column(col_cohesive) : nullptr;
+  double *cohesive = softening ? bonds->writable_bond_column(col_cohesive) : nullptr;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit) || !model.has_material(type[i])) continue;
     if (by_particle && mixed[i] == 0.0 && gpd::bonds_screened(bound[i], b_max, lambda_min[i], SCREEN_MARGIN))
@@ -637,7 +637,7 @@ void FixGPDDamage::evaluate()
 // the reference configuration with the mean deformation gradient of the two sides (eq. 30a).
 void FixGPDDamage::set_face_normal(const GPDSolidState &solid, int i, int j, size_t slot, const gpd::Vec3 &m)
 {
-  double *N = bonds->bond_column(col_face) + 3 * slot;
+  double *N = bonds->writable_bond_column(col_face) + 3 * slot;
   N[0] = N[1] = N[2] = 0.0;
   if (solid.dim == 2) {
     gpd::Mat<2> Fbar;
@@ -712,7 +712,7 @@ void FixGPDDamage::post_force(int)
   double **f = atom->f;
   const tagint *tag = atom->tag;
   const double dt = update->dt;
-  double *cohesive = bonds->bond_column(col_cohesive);
+  double *cohesive = bonds->writable_bond_column(col_cohesive);
   for (int i = 0; i < nlocal; i++) {
     for (int k = 0; k < t.bonds(i); k++) {
       if (!cohesive_now(t.bits_of(i, k))) continue;
