@@ -854,6 +854,10 @@ template <int D> void PairGPDBond::compute_dim()
   // pass 2: stress P (eq. 9) and hourglass stress (eq. 13) -> A = (P + P_hg) L; the direct
   // hourglass bond force k e (eq. 12) is applied here, where e is known
   const bool energy = eflag_either;
+  // the virial summed in passes 2 and 3 (theory §2.8); with viscosity per bond afterwards
+  const bool viscous = solid->viscous();
+  const bool virial_in_passes = vflag_either && !viscous;
+  if (virial_in_passes) particle_virial.assign((size_t) 6 * nlocal, 0.0);
   // the Cauchy stresses a fix asked for, from the same evaluation of the law (GPDSolidState::sigma)
   if (cauchy_wanted) cauchy_local.resize((size_t) 6 * nlocal);
   double *cauchy = cauchy_wanted ? cauchy_local.data() : nullptr;
@@ -880,8 +884,14 @@ template <int D> void PairGPDBond::compute_dim()
     const bool energy_i = energy || (releasing && in_release[i]);
     if (hourglass && !thin[i]) {
       double Q[D * D], fh[D];
-      e_hg = energy_i ? loops.hourglass_energy(a, x, fcolumns.data(), no_hourglass, i, Q, fh)
-                      : loops.hourglass(a, x, fcolumns.data(), no_hourglass, i, Q, fh);
+      if (virial_in_passes) {
+        double W[D * D];
+        e_hg = loops.hourglass_virial(a, x, fcolumns.data(), no_hourglass, i, Q, fh, W);
+        add_virial<D>(W, &particle_virial[(size_t) 6 * i]);
+      } else {
+        e_hg = energy_i ? loops.hourglass_energy(a, x, fcolumns.data(), no_hourglass, i, Q, fh)
+                        : loops.hourglass(a, x, fcolumns.data(), no_hourglass, i, Q, fh);
+      }
       for (int d = 0; d < D; d++) f[i][d] += fh[d];
       P -= gpd::load_block<D>(Q) / (2.0 * Vi);
     }
@@ -896,7 +906,6 @@ template <int D> void PairGPDBond::compute_dim()
   for (int i = 0; i < nall; i++) gpd::to_columns<D>(astress[i], &acolumns[(size_t) B * i]);
 
   // pass 3: pairwise antisymmetric bond forces, eq. (11), viscosity (eq. 16)
-  const bool viscous = solid->viscous();
 #if defined(_OPENMP)
 #pragma omp parallel for num_threads(nthreads) schedule(static)
 #endif
@@ -904,7 +913,13 @@ template <int D> void PairGPDBond::compute_dim()
     if (!solid->has_material(type[i])) continue;
     const double Vi = solid->thickness_factor() * measure[i];
     double fi[D];
-    loops.stress_force(a, acolumns.data(), i, Vi, fi);
+    if (virial_in_passes) {
+      double W[D * D];
+      loops.stress_force_virial(a, acolumns.data(), i, Vi, fi, x, W);
+      add_virial<D>(W, &particle_virial[(size_t) 6 * i]);
+    } else {
+      loops.stress_force(a, acolumns.data(), i, Vi, fi);
+    }
     if (viscous) {
       const size_t r = a.row(i);
       for (int m = 0; m < a.count[i]; m++) {
@@ -931,7 +946,34 @@ template <int D> void PairGPDBond::compute_dim()
       if (eflag_atom) eatom[i] += particle_energy[i];
     }
   }
-  if (vflag_either) tally_virial<D>(!hourglass);
+  if (virial_in_passes)
+    sum_virial();
+  else if (vflag_either)
+    tally_virial<D>(!hourglass);
+}
+
+// -W / 2 into a particle's virial (Voigt order xx, yy, zz, xy, xz, yz), W = sum_j x_ij (x) f_ij
+template <int D> void PairGPDBond::add_virial(const double *W, double *vv)
+{
+  vv[0] -= 0.5 * W[0];
+  vv[1] -= 0.5 * W[D + 1];
+  vv[3] -= 0.5 * W[1];
+  if constexpr (D == 3) {
+    vv[2] -= 0.5 * W[8];
+    vv[4] -= 0.5 * W[2];
+    vv[5] -= 0.5 * W[5];
+  }
+}
+
+// the particles' virials into the global and per-atom sums, in particle order
+void PairGPDBond::sum_virial()
+{
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++)
+    for (int c = 0; c < 6; c++) {
+      if (vflag_global) virial[c] += particle_virial[(size_t) 6 * i + c];
+      if (vflag_atom) vatom[i][c] += particle_virial[(size_t) 6 * i + c];
+    }
 }
 
 // pair virial sum over bonds of -(x_ij (x) f_ij) / 2 from each end (theory §2.8), f_ij the
@@ -981,11 +1023,7 @@ template <int D> void PairGPDBond::tally_virial(bool need_fcolumns)
       }
     }
   }
-  for (int i = 0; i < nlocal; i++)
-    for (int c = 0; c < 6; c++) {
-      if (vflag_global) virial[c] += particle_virial[(size_t) 6 * i + c];
-      if (vflag_atom) vatom[i][c] += particle_virial[(size_t) 6 * i + c];
-    }
+  sum_virial();
 }
 
 /* ----------------------------------------------------------------------

@@ -144,6 +144,8 @@ class PairGPDBond : public Pair {
   template <int D> gpd::Mat<D> deformation_of(const gpd::ActiveBonds &a, int i);
   template <int D> void send_deformation(bool with_losing);
   template <int D> void tally_virial(bool need_fcolumns);
+  template <int D> static void add_virial(const double *W, double *vv);
+  void sum_virial();
   template <int D> void build_row(const gpd::BondTable &t, int i);
   void resize_rows(int nlocal, int D);
   gpd::ActiveBonds rows() const;

@@ -148,6 +148,43 @@ TEST(BondLoops, EqualTheReferencePasses2D) { compare_with_reference<2>(false); }
 TEST(BondLoops, EqualTheReferencePasses3D) { compare_with_reference<3>(false); }
 TEST(BondLoops, WideEqualTheReferencePasses3D) { compare_with_reference<3>(true); }
 
+// The virial parts summed in passes 2 and 3 (W = sum_j x_ij (x) f_ij) against the forces of
+// the single bonds (bond_force, the reference of the virial before 22 Dec), and the forces of
+// the virial variants are the plain passes' to the bit.
+template <int D> void virial_in_passes(bool wide)
+{
+  Scene<D> s(17 + D);
+  const gpd::BondLoops<D> loops = gpd::bond_loops<D>(wide);
+  int checked = 0;
+  for (int i = 0; i < s.size(); i++) {
+    const double Vi = s.V[i];
+    double W[D * D] = {}, Whg[D * D] = {}, Ws[D * D], Q[D * D], Q2[D * D], fh[D], fh2[D], f[D], f2[D];
+    if (!s.fragment[i]) {    // the pair runs pass 2 for particles that are not fragments
+      const double e = loops.hourglass_virial(s.rows, s.x.data(), s.Fc.data(), s.fragment.data(), i, Q, fh, Whg);
+      EXPECT_EQ(e, loops.hourglass_energy(s.rows, s.x.data(), s.Fc.data(), s.fragment.data(), i, Q2, fh2));
+      for (int c = 0; c < D * D; c++) EXPECT_EQ(Q[c], Q2[c]);
+      for (int d = 0; d < D; d++) EXPECT_EQ(fh[d], fh2[d]);
+    }
+    loops.stress_force_virial(s.rows, s.Ac.data(), i, Vi, f, s.x.data(), Ws);
+    loops.stress_force(s.rows, s.Ac.data(), i, Vi, f2);
+    for (int d = 0; d < D; d++) EXPECT_EQ(f[d], f2[d]);
+    for (int c = 0; c < D * D; c++) W[c] = Whg[c] + Ws[c];
+    Mat<D> ref = Mat<D>::Zero();
+    for (int m = 0; m < s.rows.count[i]; m++) {
+      double xij[D], fij[D];
+      gpd::bond_force<D>(s.rows, s.x.data(), s.Fc.data(), s.Ac.data(), s.fragment.data(), i, m, Vi, xij, fij);
+      ref += Eigen::Map<Vec<D>>(xij) * Eigen::Map<Vec<D>>(fij).transpose();
+    }
+    EXPECT_LT(rel<D>(gpd::load_block<D>(W), ref), 1e-12) << i;
+    checked += ref.norm() > 0.0;
+  }
+  EXPECT_GT(checked, s.size() / 2);
+}
+
+TEST(BondLoops, VirialInThePasses2D) { virial_in_passes<2>(false); }
+TEST(BondLoops, VirialInThePasses3D) { virial_in_passes<3>(false); }
+TEST(BondLoops, WideVirialInThePasses3D) { virial_in_passes<3>(true); }
+
 // The portable and the wide loops give the same bits (no fused multiply-add, same order).
 TEST(BondLoops, WideVectorsGiveTheSameBits)
 {

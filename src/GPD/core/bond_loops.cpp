@@ -22,6 +22,18 @@ template <int D, class P> void stress_force_p(const ActiveBonds &a, const double
 {
   stress_force_with<D, P>(a, Ac, i, Vi, f);
 }
+template <int D, class P>
+double hourglass_virial_p(const ActiveBonds &a, const double *x, const double *Fc, const int *fragment, int i,
+                          double *Q, double *force, double *W)
+{
+  return hourglass_pass_with<D, P, true, true>(a, x, Fc, fragment, i, Q, force, W);
+}
+template <int D, class P>
+void stress_force_virial_p(const ActiveBonds &a, const double *Ac, int i, double Vi, double *f, const double *x,
+                           double *W)
+{
+  stress_force_with<D, P, true>(a, Ac, i, Vi, f, x, W);
+}
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__AVX2__)
 #define GPD_WIDE_DISPATCH 1
@@ -44,6 +56,17 @@ __attribute__((target("avx2"))) void stress_force_avx2(const ActiveBonds &a, con
                                                       double *f)
 {
   stress_force_with<3, HardwarePack4>(a, Ac, i, Vi, f);
+}
+__attribute__((target("avx2"))) double hourglass_virial_avx2(const ActiveBonds &a, const double *x, const double *Fc,
+                                                             const int *fragment, int i, double *Q, double *force,
+                                                             double *W)
+{
+  return hourglass_pass_with<3, HardwarePack4, true, true>(a, x, Fc, fragment, i, Q, force, W);
+}
+__attribute__((target("avx2"))) void stress_force_virial_avx2(const ActiveBonds &a, const double *Ac, int i,
+                                                             double Vi, double *f, const double *x, double *W)
+{
+  stress_force_with<3, HardwarePack4, true>(a, Ac, i, Vi, f, x, W);
 }
 #endif
 
@@ -69,6 +92,8 @@ template <int D, class P> BondLoops<D> loops_of(const char *name)
   b.hourglass = hourglass_p<D, P, false>;
   b.hourglass_energy = hourglass_p<D, P, true>;
   b.stress_force = stress_force_p<D, P>;
+  b.hourglass_virial = hourglass_virial_p<D, P>;
+  b.stress_force_virial = stress_force_virial_p<D, P>;
   b.name = name;
   return b;
 }
@@ -88,6 +113,8 @@ template <> BondLoops<3> bond_loops<3>(bool wide)
     b.hourglass = hourglass_avx2;
     b.hourglass_energy = hourglass_energy_avx2;
     b.stress_force = stress_force_avx2;
+    b.hourglass_virial = hourglass_virial_avx2;
+    b.stress_force_virial = stress_force_virial_avx2;
     b.name = "avx2";
     return b;
   }

@@ -237,14 +237,17 @@ template <int D, class P> GPD_ALWAYS_INLINE void deformation_sum_with(const Acti
 // not a fragment. Fc: every particle's F as padded columns (kColumnBlock<D> doubles).
 // Out: Q (row-major D x D), force (D); returns the particle's share of the energy
 // sum_j k |e|^2 / 4 when Energy (each bond is seen from both ends).
-template <int D, class P, bool Energy>
+// With Virial: W (row-major D x D) = sum_j x_ij (x) k e_ij, the hourglass bonds' part of
+// the particle's virial sum (theory §2.8).
+template <int D, class P, bool Energy, bool Virial = false>
 GPD_ALWAYS_INLINE double hourglass_pass_with(const ActiveBonds &a, const double *x, const double *Fc,
-                                             const int *fragment, int i, double *Q, double *force)
+                                             const int *fragment, int i, double *Q, double *force,
+                                             double *W = nullptr)
 {
   constexpr int L = kColumnLanes<D>;
   constexpr int B = kColumnBlock<D>;
-  P q[D], Fi[D];
-  for (int c = 0; c < D; c++) q[c] = pack_zero<P>();
+  P q[D], Fi[D], w[D];
+  for (int c = 0; c < D; c++) q[c] = w[c] = pack_zero<P>();
   P fe = pack_zero<P>();
   double energy = 0.0;
   const double *xi = x + 3 * (std::size_t) i;
@@ -263,7 +266,8 @@ GPD_ALWAYS_INLINE double hourglass_pass_with(const ActiveBonds &a, const double 
     const double *Fj = Fc + (std::size_t) B * j;
     P fx = Xm[0] * (Fi[0] + pack_column<P>(Fj));
     for (int c = 1; c < D; c++) fx += Xm[c] * (Fi[c] + pack_column<P>(Fj + L * c));
-    const P e = (pack_point<P, D>(x + 3 * (std::size_t) j) - xiv) - 0.5 * fx;
+    const P xij = pack_point<P, D>(x + 3 * (std::size_t) j) - xiv;
+    const P e = xij - 0.5 * fx;
     if constexpr (Energy) {
       double e2 = 0.0;
       for (int p = 0; p < D; p++) e2 += e[p] * e[p];
@@ -272,23 +276,34 @@ GPD_ALWAYS_INLINE double hourglass_pass_with(const ActiveBonds &a, const double 
     const P ke = kw * e;
     fe += ke;
     for (int c = 0; c < D; c++) q[c] += Xm[c] * ke;    // column c of k e (x) X
+    if constexpr (Virial)
+      for (int c = 0; c < D; c++) w[c] += xij[c] * ke;    // row c of x (x) k e
   }
   for (int p = 0; p < D; p++) {
     force[p] = fe[p];
     for (int c = 0; c < D; c++) Q[D * p + c] = q[c][p];
   }
+  if constexpr (Virial)
+    for (int p = 0; p < D; p++)
+      for (int c = 0; c < D; c++) W[D * p + c] = w[p][c];
   return energy;
 }
 
 // Pass 3: f_i = V_i sum_j (A_i + A_j) g_ij (eq. 11). Ac: every particle's A as padded
 // columns.
-template <int D, class P>
-GPD_ALWAYS_INLINE void stress_force_with(const ActiveBonds &a, const double *Ac, int i, double Vi, double *f)
+// With Virial: W (row-major D x D) = V_i sum_j x_ij (x) (A_i + A_j) g_ij, the stress part of
+// the particle's virial sum (theory §2.8); x: positions, 3 per particle.
+template <int D, class P, bool Virial = false>
+GPD_ALWAYS_INLINE void stress_force_with(const ActiveBonds &a, const double *Ac, int i, double Vi, double *f,
+                                         const double *x = nullptr, double *W = nullptr)
 {
   constexpr int L = kColumnLanes<D>;
   constexpr int B = kColumnBlock<D>;
-  P Ai[D], acc = pack_zero<P>();
-  for (int c = 0; c < D; c++) Ai[c] = pack_column<P>(Ac + (std::size_t) B * i + L * c);
+  P Ai[D], acc = pack_zero<P>(), w[D];
+  for (int c = 0; c < D; c++) {
+    Ai[c] = pack_column<P>(Ac + (std::size_t) B * i + L * c);
+    w[c] = pack_zero<P>();
+  }
   const std::size_t r = a.row(i);
   const int n = a.count[i];
   const int *jj = a.partner + r;
@@ -299,8 +314,15 @@ GPD_ALWAYS_INLINE void stress_force_with(const ActiveBonds &a, const double *Ac,
     P fij = gm[0] * (Ai[0] + pack_column<P>(Aj));
     for (int c = 1; c < D; c++) fij += gm[c] * (Ai[c] + pack_column<P>(Aj + L * c));
     acc += fij;
+    if constexpr (Virial) {
+      const double *xi = x + 3 * (std::size_t) i, *xj = x + 3 * (std::size_t) jj[m];
+      for (int c = 0; c < D; c++) w[c] += (xj[c] - xi[c]) * fij;    // row c of x (x) f
+    }
   }
   for (int p = 0; p < D; p++) f[p] = Vi * acc[p];
+  if constexpr (Virial)
+    for (int p = 0; p < D; p++)
+      for (int c = 0; c < D; c++) W[D * p + c] = Vi * w[p][c];
 }
 
 // ---------------------------------------------------------------------------------------
@@ -316,6 +338,12 @@ template <int D> struct BondLoops {
   double (*hourglass_energy)(const ActiveBonds &, const double *x, const double *Fc, const int *fragment, int i,
                              double *Q, double *force) = nullptr;
   void (*stress_force)(const ActiveBonds &, const double *Ac, int i, double Vi, double *f) = nullptr;
+  // the same passes that also sum the particle's virial parts W (row-major D x D; pass 2 with
+  // the energy): sum_j x_ij (x) f_ij of the hourglass and of the stress bond forces
+  double (*hourglass_virial)(const ActiveBonds &, const double *x, const double *Fc, const int *fragment, int i,
+                             double *Q, double *force, double *W) = nullptr;
+  void (*stress_force_virial)(const ActiveBonds &, const double *Ac, int i, double Vi, double *f, const double *x,
+                              double *W) = nullptr;
   const char *name = "";
 };
 
