@@ -626,7 +626,7 @@ template <int D> void PairGPDBond::rebuild_cache()
 // stored value in a direction that is not periodic).
 void PairGPDBond::update_reference_frame()
 {
-  const double *x0 = bonds->reference_position(0);
+  const double *x0 = atom->nlocal > 0 ? bonds->reference_position(0) : nullptr;    // none on an empty rank
   const double *prd0 = bonds->reference_box();
   const imageint *image = atom->image;
   const int nlocal = atom->nlocal;
