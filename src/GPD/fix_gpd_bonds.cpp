@@ -113,17 +113,19 @@ void FixGPDBonds::init_list(int, NeighList *ptr)
 
 void FixGPDBonds::setup_post_neighbor()
 {
+  // both send the reference positions to the ghosts first
   if (!bonds_created)
     create_bonds();
   else
     check_bonds();
-  post_neighbor();
+  ++stamp;
+  build_index();
 }
 
 void FixGPDBonds::post_neighbor()
 {
   // exchange, sorting and new ghosts happen only on reneighbouring steps; the ghosts'
-  // reference positions give X_ij of bonds to them (core/bond_table.h)
+  // reference positions give X_ij of bonds to them (core/bond_table.h), for every client
   ++stamp;
   if (bonds_created) communicate_reference();
   build_index();

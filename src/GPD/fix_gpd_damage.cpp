@@ -413,8 +413,7 @@ void FixGPDDamage::apply_flaws()
                  "specimen's edges)",
                  f + 1, gpd::flaw_position_uncertainty(flaws[f]) / (8.0 * 2.220446049250313e-16),
                  gpd::flaw_position_uncertainty(flaws[f]), 0.1 * on_flaw / (8.0 * 2.220446049250313e-16));
-  bonds->communicate_reference();
-  const tagint *tag = atom->tag;
+  const tagint *tag = atom->tag;    // the ghosts' reference positions came with the set-up's neighbouring
   std::vector<double> cut_by(flaws.size(), 0.0);
   for (int i = 0; i < atom->nlocal; i++) {
     for (int k = 0; k < bonds->bonds_of(i); k++) {

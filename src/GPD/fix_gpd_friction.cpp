@@ -431,7 +431,6 @@ void FixGPDFriction::never_bonded_candidates()
   if (list_built == neighbor->lastcall) return;
   if (list->occasional) neighbor->build_one(list);
   list_built = neighbor->lastcall;
-  bonds->communicate_reference();    // the new ghosts' reference positions
   const GPDSolidState solid = pair->state();
   const gpd::SolidModel &model = pair->model();
   const int nlocal = atom->nlocal;

@@ -1013,14 +1013,10 @@ template <int D> void PairGPDBond::tally_virial(bool need_fcolumns)
         const Vec fv = solid->viscous_force<D>(type[i], type[j], Vi, gij.norm(), Eigen::Map<const Vec>(xij), vij);
         for (int d = 0; d < D; d++) fij[d] += fv[d];
       }
-      vv[0] -= 0.5 * xij[0] * fij[0];
-      vv[1] -= 0.5 * xij[1] * fij[1];
-      vv[3] -= 0.5 * xij[0] * fij[1];
-      if constexpr (D == 3) {
-        vv[2] -= 0.5 * xij[2] * fij[2];
-        vv[4] -= 0.5 * xij[0] * fij[2];
-        vv[5] -= 0.5 * xij[1] * fij[2];
-      }
+      double W[D * D];
+      for (int p = 0; p < D; p++)
+        for (int q = 0; q < D; q++) W[D * p + q] = xij[p] * fij[q];
+      add_virial<D>(W, vv);    // 0.5 (x f) has the bits of (0.5 x) f: the factor is exact
     }
   }
   sum_virial();
