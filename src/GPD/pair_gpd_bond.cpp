@@ -546,7 +546,7 @@ void PairGPDBond::resize_rows(int nlocal, int D)
   const size_t n = (size_t) nlocal * bonds->slots();
   row_count.resize(nlocal);
   row_partner.resize(n);
-  row_g.resize(n * D + 1);    // + 1: a four-lane load of the last 3-vector reads one more
+  row_w.resize(n);
   row_k.resize(n);
   row_constants.resize((size_t) nlocal * (D == 2 ? gpd::kRowConstants<2> : gpd::kRowConstants<3>));
 }
@@ -566,9 +566,10 @@ gpd::ActiveBondRows PairGPDBond::writable_rows()
   r.slots = bonds ? bonds->slots() : 0;
   r.count = row_count.data();
   r.partner = row_partner.data();
-  r.g = row_g.data();
+  r.w = row_w.data();
   r.k = row_k.data();
   r.constants = row_constants.data();
+  r.x0 = x0frame ? x0frame[0] : nullptr;
   return r;
 }
 
@@ -579,20 +580,21 @@ gpd::ActiveBonds PairGPDBond::rows() const
   a.slots = r.slots;
   a.count = r.count;
   a.partner = r.partner;
-  a.g = r.g;
+  a.w = r.w;
   a.k = r.k;
   a.constants = r.constants;
-  a.x0 = x0frame ? x0frame[0] : nullptr;
+  a.x0 = r.x0;
   return a;
 }
 
-// Particle i's row of active bonds with g_ij and k_ij (eqs. 3, 14) and its row constants.
+// Particle i's row of active bonds with w_ij (g_ij = w_ij X_ij, eq. 3) and k_ij (eq. 14) and
+// its row constants.
 template <int D> void PairGPDBond::build_row(const gpd::BondTable &t, int i)
 {
   const int *type = atom->type;
-  gpd::build_row<D>(t, i, writable_rows(), [&](int k, int j, double *g, double &kw) {
+  gpd::build_row<D>(t, i, writable_rows(), [&](int k, int j, double &w, double &kw) {
     const double r0 = t.ref_length(i, k);
-    gpd::kernel_gradient_weighted<D>(solid->kernel(), measure[j], t.X(i, k).data(), r0, g);
+    w = gpd::kernel_gradient_weight(solid->kernel(), measure[j], r0);
     kw = solid->hourglass_stiffness(type[i], type[j], measure[i], measure[j], r0);
   });
 }
@@ -924,7 +926,8 @@ template <int D> void PairGPDBond::compute_dim()
       const size_t r = a.row(i);
       for (int m = 0; m < a.count[i]; m++) {
         const int j = a.partner[r + m];
-        const Vec gij = Eigen::Map<const Vec>(a.g + D * (r + m));
+        Vec gij;
+        gpd::row_gradient<D>(a, i, m, gij.data());
         const Vec vij = Eigen::Map<const Vec>(v[j]) - Eigen::Map<const Vec>(v[i]);
         const Vec fv = solid->viscous_force<D>(type[i], type[j], Vi, gij.norm(), gpd::bond_vector<D>(x, i, j), vij);
         for (int d = 0; d < D; d++) fi[d] += fv[d];
@@ -1008,7 +1011,8 @@ template <int D> void PairGPDBond::tally_virial(bool need_fcolumns)
       gpd::bond_force<D>(a, x, fcolumns.data(), acolumns.data(), no_hourglass, i, m, Vi, xij, fij);
       if (viscous) {
         const int j = a.partner[a.row(i) + m];
-        const Vec gij = Eigen::Map<const Vec>(a.g + D * (a.row(i) + m));
+        Vec gij;
+        gpd::row_gradient<D>(a, i, m, gij.data());
         const Vec vij = Eigen::Map<const Vec>(v[j]) - Eigen::Map<const Vec>(v[i]);
         const Vec fv = solid->viscous_force<D>(type[i], type[j], Vi, gij.norm(), Eigen::Map<const Vec>(xij), vij);
         for (int d = 0; d < D; d++) fij[d] += fv[d];
@@ -1236,7 +1240,7 @@ double PairGPDBond::memory_usage()
 {
   double bytes = (double) nmax * ((9 + 9 + 1 + 3) * sizeof(double) + 4 * sizeof(int));
   bytes += (double) (row_count.capacity() + row_partner.capacity()) * sizeof(int);
-  bytes += (double) (row_g.capacity() + row_k.capacity() + row_constants.capacity()) * sizeof(double);
+  bytes += (double) (row_w.capacity() + row_k.capacity() + row_constants.capacity()) * sizeof(double);
   bytes += (double) (particle_energy.capacity() + particle_virial.capacity() + energy_before.capacity()) * sizeof(double);
   bytes += (double) (break_atoms.capacity() + release_set.capacity()) * sizeof(int) + (double) in_release.capacity();
   bytes += (double) (fcolumns.capacity() + acolumns.capacity() + cauchy_local.capacity()) * sizeof(double);

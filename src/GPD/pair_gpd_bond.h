@@ -119,7 +119,7 @@ class PairGPDBond : public Pair {
   // local indices may have changed, and per particle when its bonds change
   int cache_stamp, cache_nlocal;
   std::vector<int> row_count, row_partner;
-  std::vector<double> row_g;            // g_ij = V_j gradW(X_ij), D per entry
+  std::vector<double> row_w;            // w_ij: g_ij = V_j gradW(X_ij) = w_ij X_ij
   std::vector<double> row_k;            // hourglass stiffness k_ij
   std::vector<double> row_constants;    // s_i, b_i, S_i
   std::vector<double> particle_energy, particle_virial;    // per local particle, summed in order

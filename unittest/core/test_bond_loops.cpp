@@ -25,7 +25,7 @@ template <int D> struct Scene {
   std::vector<double> Fc, Ac;                 // padded columns
   std::vector<int> fragment;
   std::vector<int> count, partner;
-  std::vector<double> g, k, constants;
+  std::vector<double> w, k, constants;
   gpd::ActiveBonds rows;
 
   explicit Scene(unsigned seed, double k_scale = 1.0)
@@ -81,16 +81,16 @@ template <int D> struct Scene {
     const size_t entries = (size_t) np * t.slots;
     count.assign(np, 0);
     partner.assign(entries, -1);
-    g.assign(entries * D + 1, 0.0);
+    w.assign(entries, 0.0);
     k.assign(entries, 0.0);
     constants.assign((size_t) np * gpd::kRowConstants<D>, 0.0);
-    gpd::ActiveBondRows w{t.slots, count.data(), partner.data(), g.data(), k.data(), constants.data()};
+    gpd::ActiveBondRows out{t.slots, count.data(), partner.data(), w.data(), k.data(), constants.data(), cloud->x0.data()};
     for (int i = 0; i < np; i++)
-      gpd::build_row<D>(t, i, w, [&](int q, int, double *gi, double &kw) {
-        for (int d = 0; d < D; d++) gi[d] = cloud->g[D * t.slot(i, q) + d];
+      gpd::build_row<D>(t, i, out, [&](int q, int j, double &wi, double &kw) {
+        wi = gpd::kernel_gradient_weight(W, V[j], t.ref_length(i, q));
         kw = k_slot[t.slot(i, q)];
       });
-    rows = gpd::ActiveBonds{t.slots, count.data(), partner.data(), g.data(), k.data(), constants.data(), cloud->x0.data()};
+    rows = gpd::ActiveBonds{t.slots, count.data(), partner.data(), w.data(), k.data(), constants.data(), cloud->x0.data()};
   }
   int size() const { return (int) pts.size(); }
 };

@@ -15,7 +15,9 @@
 // in the order of the bond slots, flat arrays (no pointers to chase, no virtual calls).
 // X_ij is not stored in the rows: it is x0_j - x0_i from the reference positions x0 of the
 // particles in the frame of their current positions (the same periodic image as x: the
-// pair shifts them as LAMMPS shifts x), so the loops stream 24 bytes less per bond.
+// pair shifts them as LAMMPS shifts x). Nor is g_ij: the rows hold the scalar
+// w_ij = V_j W'(r) / r, and g_ij = w_ij X_ij is formed in the loops (8 bytes per bond
+// instead of 8 D: the loops stream the rows, and gather x0_j from the caches).
 // The loops are written once over a small vector type P ("pack"): D doubles as plain
 // scalars, or a hardware vector (2 lanes of SSE2 in 2D, 4 of AVX2 in 3D, the fourth lane
 // zero). The matrices gathered from the partners (F_j, A_j) are kept as columns padded to
@@ -43,7 +45,7 @@ struct ActiveBonds {
   int slots = 0;                   // row length (the bond store's slots per particle)
   const int *count = nullptr;      // active bonds of particle i
   const int *partner = nullptr;    // per row entry: local or ghost index of the partner
-  const double *g = nullptr;       // per row entry: g_ij = V_j grad W(X_ij), D values
+  const double *w = nullptr;       // per row entry: w_ij, g_ij = V_j grad W(X_ij) = w_ij X_ij
   const double *k = nullptr;       // per row entry: hourglass stiffness k_ij
   const double *constants = nullptr;    // per particle: kRowConstants<D> values
   const double *x0 = nullptr;      // per particle (local and ghost): reference position in the
@@ -51,19 +53,19 @@ struct ActiveBonds {
   std::size_t row(int i) const { return (std::size_t) i * slots; }
 };
 
-// Writable view of the same arrays, for building rows. g needs one double beyond the last
-// entry (a 4-lane load of the last 3-vector reads it; it is never used).
+// Writable view of the same arrays, for building rows (x0 as in ActiveBonds).
 struct ActiveBondRows {
   int slots = 0;
   int *count = nullptr;
   int *partner = nullptr;
-  double *g = nullptr;
+  double *w = nullptr;
   double *k = nullptr;
   double *constants = nullptr;
+  const double *x0 = nullptr;
 };
 
 // Fill particle i's row from the bond table (its active bonds in slot order) and compute its
-// row constants; weights(k, j, g, kw) gives g_ij (D values) and k_ij of bond slot k.
+// row constants; weights(k, j, w, kw) gives w_ij and k_ij of bond slot k.
 template <int D, class Weights>
 inline void build_row(const BondTable &t, int i, const ActiveBondRows &r, Weights weights)
 {
@@ -76,10 +78,11 @@ inline void build_row(const BondTable &t, int i, const ActiveBondRows &r, Weight
     const std::size_t to = base + n;
     const int j = t.partner_of(i, kk);
     r.partner[to] = j;
-    double *g = r.g + D * to;
-    double kw = 0.0;
-    weights(kk, j, g, kw);
-    for (int a = 0; a < D; a++) s[a] += g[a];
+    double w = 0.0, kw = 0.0;
+    weights(kk, j, w, kw);
+    const double *x0i = r.x0 + 3 * (std::size_t) i, *x0j = r.x0 + 3 * (std::size_t) j;
+    for (int a = 0; a < D; a++) s[a] += w * (x0j[a] - x0i[a]);
+    r.w[to] = w;
     r.k[to] = kw;
     n++;
   }
@@ -102,6 +105,14 @@ template <int D> inline void row_reference_vector(const ActiveBonds &a, int i, i
   for (int p = 0; p < D; p++) X[p] = x0j[p] - x0i[p];
 }
 
+// g_ij of row entry m of particle i (D values): w_ij X_ij
+template <int D> inline void row_gradient(const ActiveBonds &a, int i, int m, double *g)
+{
+  double X[D];
+  row_reference_vector<D>(a, i, m, X);
+  for (int p = 0; p < D; p++) g[p] = a.w[a.row(i) + m] * X[p];
+}
+
 // Shape matrix M_i = sum_j g_ij (x) X_ij of eq. 4 (row-major D x D).
 template <int D> inline void row_shape_matrix(const ActiveBonds &a, int i, double *M)
 {
@@ -110,8 +121,10 @@ template <int D> inline void row_shape_matrix(const ActiveBonds &a, int i, doubl
   for (int m = 0; m < a.count[i]; m++) {
     double X[D];
     row_reference_vector<D>(a, i, m, X);
-    for (int p = 0; p < D; p++)
-      for (int q = 0; q < D; q++) acc[D * p + q] += a.g[D * (r + m) + p] * X[q];
+    for (int p = 0; p < D; p++) {
+      const double gp = a.w[r + m] * X[p];
+      for (int q = 0; q < D; q++) acc[D * p + q] += gp * X[q];
+    }
   }
   for (int c = 0; c < D * D; c++) M[c] = acc[c];
 }
@@ -215,6 +228,7 @@ template <class P> GPD_ALWAYS_INLINE P pack_column(const double *p)
 // ---------------------------------------------------------------------------------------
 
 // Pass 1: G_i = sum_j x_ij (x) g_ij (row-major D x D); F_i = G_i L_i^T. x: 3 per particle.
+// (The pair's reference rows: g_ij = w_ij X_ij.)
 template <int D, class P> GPD_ALWAYS_INLINE void deformation_sum_with(const ActiveBonds &a, const double *x, int i, double *G)
 {
   P acc[D];
@@ -223,10 +237,11 @@ template <int D, class P> GPD_ALWAYS_INLINE void deformation_sum_with(const Acti
   const std::size_t r = a.row(i);
   const int n = a.count[i];
   const int *jj = a.partner + r;
-  const double *g = a.g + D * r;
+  const double *w = a.w + r;
+  const P x0iv = pack_point<P, D>(a.x0 + 3 * (std::size_t) i);
   for (int m = 0; m < n; m++) {
     const double *xj = x + 3 * (std::size_t) jj[m];
-    const P gm = pack_load<P, D>(g + D * m);
+    const P gm = w[m] * (pack_point<P, D>(a.x0 + 3 * (std::size_t) jj[m]) - x0iv);    // g_ij
     for (int p = 0; p < D; p++) acc[p] += (xj[p] - xi[p]) * gm;
   }
   for (int p = 0; p < D; p++)
@@ -307,10 +322,13 @@ GPD_ALWAYS_INLINE void stress_force_with(const ActiveBonds &a, const double *Ac,
   const std::size_t r = a.row(i);
   const int n = a.count[i];
   const int *jj = a.partner + r;
-  const double *g = a.g + D * r;
+  const double *wr = a.w + r;
+  const double *x0i = a.x0 + 3 * (std::size_t) i;
   for (int m = 0; m < n; m++) {
     const double *Aj = Ac + (std::size_t) B * jj[m];
-    const double *gm = g + D * m;
+    const double *x0j = a.x0 + 3 * (std::size_t) jj[m];
+    double gm[D];    // g_ij
+    for (int c = 0; c < D; c++) gm[c] = wr[m] * (x0j[c] - x0i[c]);
     P fij = gm[0] * (Ai[0] + pack_column<P>(Aj));
     for (int c = 1; c < D; c++) fij += gm[c] * (Ai[c] + pack_column<P>(Aj + L * c));
     acc += fij;
@@ -368,9 +386,9 @@ inline void bond_force(const ActiveBonds &a, const double *x, const double *Fc, 
   constexpr int B = kColumnBlock<D>;
   const std::size_t s = a.row(i) + m;
   const int j = a.partner[s];
-  const double *g = a.g + D * s;
-  double X[D];
+  double X[D], g[D];
   row_reference_vector<D>(a, i, m, X);
+  row_gradient<D>(a, i, m, g);
   const double *Ai = Ac + (std::size_t) B * i, *Aj = Ac + (std::size_t) B * j;
   const double *Fi = Fc + (std::size_t) B * i, *Fj = Fc + (std::size_t) B * j;
   const bool hg = !fragment[i] && !fragment[j] && a.k[s] != 0.0;    // as in pass 2

@@ -100,11 +100,16 @@ template <int D> inline Vec<D> bond_g(const double *g, std::size_t slot)
   return Eigen::Map<const Vec<D>>(g + D * slot);
 }
 
-// g_ij = V_j grad W(X_ij) = (V_j W'(r)) X_ij / r, r = |X_ij| (eq. 3 and §2.3).
+// g_ij = V_j grad W(X_ij) = w_ij X_ij with w_ij = V_j W'(r) / r, r = |X_ij| (eq. 3 and
+// §2.3); the bond rows of the pair keep w_ij alone (core/bond_loops.h), with the same bits.
+inline double kernel_gradient_weight(const Kernel &W, double Vj, double r)
+{
+  return Vj * W.derivative(r) / r;
+}
 template <int D> inline void kernel_gradient_weighted(const Kernel &W, double Vj, const double *X, double r, double *g)
 {
-  const double dWdr = W.derivative(r);
-  for (int d = 0; d < D; d++) g[d] = Vj * dWdr * X[d] / r;
+  const double w = kernel_gradient_weight(W, Vj, r);
+  for (int d = 0; d < D; d++) g[d] = w * X[d];
 }
 
 // M_i of eq. 4 over the active (intact, partner known) bonds.
