@@ -276,13 +276,17 @@ void FixGPDBonds::create_bonds()
   const int *type = atom->type;
   const tagint *tag = atom->tag;
 
+  // Each particle's partners, sorted by tag (the same summation order on any number of
+  // ranks), gathered twice into one reused buffer: once to size the slots, once to fill
+  // them. A list of every particle's candidates at once was the peak of the whole run's
+  // memory (32 bytes per candidate, in small allocations the heap kept afterwards).
   struct Candidate {
     tagint tag;
     double d[3];
   };
-  std::vector<std::vector<Candidate>> found(nlocal);
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = ilist[ii];
+  std::vector<Candidate> found;
+  auto gather = [&](int i) {
+    found.clear();
     for (int jj = 0; jj < numneigh[i]; jj++) {
       const int j = firstneigh[i][jj] & NEIGHMASK;
       if (!bonded(type[i], type[j])) continue;
@@ -293,20 +297,19 @@ void FixGPDBonds::create_bonds()
         if (periodic[d]) c.d[d] = gpd::minimum_image_component(c.d[d], prd[d]);
         rsq += c.d[d] * c.d[d];
       }
-      if (rsq < cutsq && rsq > 0.0) found[i].push_back(c);
+      if (rsq < cutsq && rsq > 0.0) found.push_back(c);
     }
-  }
-
-  // sorted by partner tag: the same summation order on any number of ranks
+    std::sort(found.begin(), found.end(), [](const Candidate &a, const Candidate &b) { return a.tag < b.tag; });
+    found.erase(std::unique(found.begin(), found.end(),
+                            [](const Candidate &a, const Candidate &b) { return a.tag == b.tag; }),
+                found.end());
+  };
   int mymax = 0;
   bigint mycount = 0;
-  for (int i = 0; i < nlocal; i++) {
-    auto &v = found[i];
-    std::sort(v.begin(), v.end(), [](const Candidate &a, const Candidate &b) { return a.tag < b.tag; });
-    v.erase(std::unique(v.begin(), v.end(), [](const Candidate &a, const Candidate &b) { return a.tag == b.tag; }),
-            v.end());
-    mymax = std::max(mymax, (int) v.size());
-    mycount += v.size();
+  for (int ii = 0; ii < list->inum; ii++) {
+    gather(ilist[ii]);
+    mymax = std::max(mymax, (int) found.size());
+    mycount += found.size();
   }
   int newmax = 0;
   MPI_Allreduce(&mymax, &newmax, 1, MPI_INT, MPI_MAX, world);
@@ -317,13 +320,18 @@ void FixGPDBonds::create_bonds()
   ensure_bond_rows(nlocal);
   const int changed = change_mask();
   for (int i = 0; i < nlocal; i++) {
-    npartner[i] = (int) found[i].size();
+    npartner[i] = 0;
+    state[i] = changed | SEEN_BIT;
+  }
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = ilist[ii];
+    gather(i);
+    npartner[i] = (int) found.size();
     for (int k = 0; k < npartner[i]; k++) {
-      partner[i][k] = found[i][k].tag;
-      len[i][k] = gpd::reference_length(found[i][k].d);
+      partner[i][k] = found[k].tag;
+      len[i][k] = gpd::reference_length(found[k].d);
       bits[i][k] = gpd::bond_bits::kIntact;
     }
-    state[i] = changed | SEEN_BIT;
   }
   bonds_created = true;
   for (int d = 0; d < 3; d++) prd0[d] = prd[d];

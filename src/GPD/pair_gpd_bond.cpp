@@ -525,7 +525,8 @@ void PairGPDBond::grow_work_arrays()
   memory->create(no_hourglass, nmax, "pair:gpd_no_hourglass");
   memory->create(losing, nmax, "pair:gpd_losing");
   memory->create(measure, nmax, "pair:gpd_measure");
-  memory->create(x0frame, nmax, 3, "pair:gpd_x0frame");
+  memory->create(x0frame, nmax, gpd::kReferenceStride, "pair:gpd_x0frame");
+  for (int i = 0; i < nmax; i++) x0frame[i][3] = 0.0;    // the loops load four lanes
   cache_stamp = -1;
 }
 
@@ -767,6 +768,11 @@ template <int D> void PairGPDBond::send_deformation(bool with_losing)
   if (params.c_hourglass > 0.0) {
     constexpr int B = gpd::kColumnBlock<D>;
     fcolumns.resize((size_t) B * nall);
+    const int nthreads = threads();
+    (void) nthreads;
+#if defined(_OPENMP)
+#pragma omp parallel for num_threads(nthreads) schedule(static)
+#endif
     for (int i = 0; i < nall; i++) gpd::to_columns<D>(defgrad[i], &fcolumns[(size_t) B * i]);
   }
 }
@@ -905,6 +911,9 @@ template <int D> void PairGPDBond::compute_dim()
   comm_fields.add(astress[0], 9, D * D);
   comm->forward_comm(this, comm_fields.width());
   acolumns.resize((size_t) B * nall);
+#if defined(_OPENMP)
+#pragma omp parallel for num_threads(nthreads) schedule(static)
+#endif
   for (int i = 0; i < nall; i++) gpd::to_columns<D>(astress[i], &acolumns[(size_t) B * i]);
 
   // pass 3: pairwise antisymmetric bond forces, eq. (11), viscosity (eq. 16)

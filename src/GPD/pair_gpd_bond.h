@@ -111,7 +111,8 @@ class PairGPDBond : public Pair {
   int *no_hourglass;   // fragment or thin: no hourglass term on their bonds
   int *losing;         // 1 for atoms whose deferred breaks are applied at this step
   double *measure;     // kernel measure of each particle
-  double **x0frame;    // reference position in the frame of x (its periodic image), for X_ij
+  double **x0frame;    // reference position in the frame of x (its periodic image), for X_ij;
+                       // gpd::kReferenceStride per atom, the fourth zero
   bool sending_frame = false;    // the forward communication sends x0frame, shifted as x
   GPDCommFields comm_fields;
 

@@ -38,6 +38,10 @@ namespace gpd {
 template <int D> constexpr int kColumnLanes = D == 3 ? 4 : 2;
 template <int D> constexpr int kColumnBlock = D * kColumnLanes<D>;
 
+// Doubles per particle of the reference positions x0 of the loops (x, y, z, 0): one aligned
+// four-lane load per partner.
+constexpr int kReferenceStride = 4;
+
 // Row constants of a particle: s_i = sum_j g_ij (D values; the surface vector is L_i s_i).
 template <int D> constexpr int kRowConstants = D;
 
@@ -49,7 +53,8 @@ struct ActiveBonds {
   const double *k = nullptr;       // per row entry: hourglass stiffness k_ij
   const double *constants = nullptr;    // per particle: kRowConstants<D> values
   const double *x0 = nullptr;      // per particle (local and ghost): reference position in the
-                                   // frame of x, 3 values; X_ij = x0_j - x0_i
+                                   // frame of x, kReferenceStride values (the last zero);
+                                   // X_ij = x0_j - x0_i
   std::size_t row(int i) const { return (std::size_t) i * slots; }
 };
 
@@ -80,7 +85,7 @@ inline void build_row(const BondTable &t, int i, const ActiveBondRows &r, Weight
     r.partner[to] = j;
     double w = 0.0, kw = 0.0;
     weights(kk, j, w, kw);
-    const double *x0i = r.x0 + 3 * (std::size_t) i, *x0j = r.x0 + 3 * (std::size_t) j;
+    const double *x0i = r.x0 + kReferenceStride * (std::size_t) i, *x0j = r.x0 + kReferenceStride * (std::size_t) j;
     for (int a = 0; a < D; a++) s[a] += w * (x0j[a] - x0i[a]);
     r.w[to] = w;
     r.k[to] = kw;
@@ -100,8 +105,8 @@ template <int D> inline void to_columns(const double *block, double *columns)
 // X_ij of row entry m of particle i (D values): x0_j - x0_i
 template <int D> inline void row_reference_vector(const ActiveBonds &a, int i, int m, double *X)
 {
-  const double *x0i = a.x0 + 3 * (std::size_t) i;
-  const double *x0j = a.x0 + 3 * (std::size_t) a.partner[a.row(i) + m];
+  const double *x0i = a.x0 + kReferenceStride * (std::size_t) i;
+  const double *x0j = a.x0 + kReferenceStride * (std::size_t) a.partner[a.row(i) + m];
   for (int p = 0; p < D; p++) X[p] = x0j[p] - x0i[p];
 }
 
@@ -161,6 +166,11 @@ template <int N> GPD_ALWAYS_INLINE ScalarPack<N> operator-(ScalarPack<N> a, cons
 template <int N> GPD_ALWAYS_INLINE ScalarPack<N> operator*(double s, ScalarPack<N> a)
 {
   for (int l = 0; l < N; l++) a.v[l] = s * a.v[l];
+  return a;
+}
+template <int N> GPD_ALWAYS_INLINE ScalarPack<N> operator*(ScalarPack<N> a, const ScalarPack<N> &b)
+{
+  for (int l = 0; l < N; l++) a.v[l] = a.v[l] * b.v[l];
   return a;
 }
 template <int N> GPD_ALWAYS_INLINE ScalarPack<N> &operator+=(ScalarPack<N> &a, const ScalarPack<N> &b)
@@ -238,10 +248,10 @@ template <int D, class P> GPD_ALWAYS_INLINE void deformation_sum_with(const Acti
   const int n = a.count[i];
   const int *jj = a.partner + r;
   const double *w = a.w + r;
-  const P x0iv = pack_point<P, D>(a.x0 + 3 * (std::size_t) i);
+  const P x0iv = pack_column<P>(a.x0 + kReferenceStride * (std::size_t) i);
   for (int m = 0; m < n; m++) {
     const double *xj = x + 3 * (std::size_t) jj[m];
-    const P gm = w[m] * (pack_point<P, D>(a.x0 + 3 * (std::size_t) jj[m]) - x0iv);    // g_ij
+    const P gm = w[m] * (pack_column<P>(a.x0 + kReferenceStride * (std::size_t) jj[m]) - x0iv);    // g_ij
     for (int p = 0; p < D; p++) acc[p] += (xj[p] - xi[p]) * gm;
   }
   for (int p = 0; p < D; p++)
@@ -263,11 +273,10 @@ GPD_ALWAYS_INLINE double hourglass_pass_with(const ActiveBonds &a, const double 
   constexpr int B = kColumnBlock<D>;
   P q[D], Fi[D], w[D];
   for (int c = 0; c < D; c++) q[c] = w[c] = pack_zero<P>();
-  P fe = pack_zero<P>();
-  double energy = 0.0;
+  P fe = pack_zero<P>(), ee = pack_zero<P>();    // ee: k e (x) e lane by lane, summed at the end
   const double *xi = x + 3 * (std::size_t) i;
   const P xiv = pack_point<P, D>(xi);
-  const P x0iv = pack_point<P, D>(a.x0 + 3 * (std::size_t) i);
+  const P x0iv = pack_column<P>(a.x0 + kReferenceStride * (std::size_t) i);
   for (int c = 0; c < D; c++) Fi[c] = pack_column<P>(Fc + (std::size_t) B * i + L * c);
   const std::size_t r = a.row(i);
   const int n = a.count[i];
@@ -277,18 +286,14 @@ GPD_ALWAYS_INLINE double hourglass_pass_with(const ActiveBonds &a, const double 
     const int j = jj[m];
     if (fragment[j]) continue;    // no hourglass term across a free fragment
     const double kw = k[m];
-    const P Xm = pack_point<P, D>(a.x0 + 3 * (std::size_t) j) - x0iv;    // X_ij
+    const P Xm = pack_column<P>(a.x0 + kReferenceStride * (std::size_t) j) - x0iv;    // X_ij
     const double *Fj = Fc + (std::size_t) B * j;
     P fx = Xm[0] * (Fi[0] + pack_column<P>(Fj));
     for (int c = 1; c < D; c++) fx += Xm[c] * (Fi[c] + pack_column<P>(Fj + L * c));
     const P xij = pack_point<P, D>(x + 3 * (std::size_t) j) - xiv;
     const P e = xij - 0.5 * fx;
-    if constexpr (Energy) {
-      double e2 = 0.0;
-      for (int p = 0; p < D; p++) e2 += e[p] * e[p];
-      energy += 0.25 * kw * e2;
-    }
     const P ke = kw * e;
+    if constexpr (Energy) ee += ke * e;
     fe += ke;
     for (int c = 0; c < D; c++) q[c] += Xm[c] * ke;    // column c of k e (x) X
     if constexpr (Virial)
@@ -301,7 +306,10 @@ GPD_ALWAYS_INLINE double hourglass_pass_with(const ActiveBonds &a, const double 
   if constexpr (Virial)
     for (int p = 0; p < D; p++)
       for (int c = 0; c < D; c++) W[D * p + c] = w[p][c];
-  return energy;
+  double energy = 0.0;
+  if constexpr (Energy)
+    for (int p = 0; p < D; p++) energy += ee[p];
+  return 0.25 * energy;
 }
 
 // Pass 3: f_i = V_i sum_j (A_i + A_j) g_ij (eq. 11). Ac: every particle's A as padded
@@ -323,10 +331,10 @@ GPD_ALWAYS_INLINE void stress_force_with(const ActiveBonds &a, const double *Ac,
   const int n = a.count[i];
   const int *jj = a.partner + r;
   const double *wr = a.w + r;
-  const double *x0i = a.x0 + 3 * (std::size_t) i;
+  const double *x0i = a.x0 + kReferenceStride * (std::size_t) i;
   for (int m = 0; m < n; m++) {
     const double *Aj = Ac + (std::size_t) B * jj[m];
-    const double *x0j = a.x0 + 3 * (std::size_t) jj[m];
+    const double *x0j = a.x0 + kReferenceStride * (std::size_t) jj[m];
     double gm[D];    // g_ij
     for (int c = 0; c < D; c++) gm[c] = wr[m] * (x0j[c] - x0i[c]);
     P fij = gm[0] * (Ai[0] + pack_column<P>(Aj));
