@@ -1247,7 +1247,7 @@ void PairGPDBond::read_restart(FILE *fp)
 
 double PairGPDBond::memory_usage()
 {
-  double bytes = (double) nmax * ((9 + 9 + 1 + 3) * sizeof(double) + 4 * sizeof(int));
+  double bytes = (double) nmax * ((9 + 9 + 1 + gpd::kReferenceStride) * sizeof(double) + 4 * sizeof(int));
   bytes += (double) (row_count.capacity() + row_partner.capacity()) * sizeof(int);
   bytes += (double) (row_w.capacity() + row_k.capacity() + row_constants.capacity()) * sizeof(double);
   bytes += (double) (particle_energy.capacity() + particle_virial.capacity() + energy_before.capacity()) * sizeof(double);
