@@ -122,7 +122,7 @@ class PairGPDBond : public Pair {
   std::vector<int> row_count, row_partner;
   std::vector<double> row_w;            // w_ij: g_ij = V_j gradW(X_ij) = w_ij X_ij
   std::vector<double> row_k;            // hourglass stiffness k_ij
-  std::vector<double> row_constants;    // s_i, b_i, S_i
+  std::vector<double> row_constants;    // s_i = sum_j g_ij (gpd::kRowConstants per particle)
   std::vector<double> particle_energy, particle_virial;    // per local particle, summed in order
   // Cauchy stresses of the local atoms from pass 2 (Voigt, 6 per atom), kept only when a fix
   // asked for them in its init(); `cauchy_ready`: computed with the current forces

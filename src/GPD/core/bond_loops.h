@@ -69,6 +69,13 @@ struct ActiveBondRows {
   const double *x0 = nullptr;
 };
 
+// X_ij = x0_j - x0_i (D values) from reference positions in the loops' layout
+template <int D> inline void reference_difference(const double *x0, int i, int j, double *X)
+{
+  const double *x0i = x0 + kReferenceStride * (std::size_t) i, *x0j = x0 + kReferenceStride * (std::size_t) j;
+  for (int p = 0; p < D; p++) X[p] = x0j[p] - x0i[p];
+}
+
 // Fill particle i's row from the bond table (its active bonds in slot order) and compute its
 // row constants; weights(k, j, w, kw) gives w_ij and k_ij of bond slot k.
 template <int D, class Weights>
@@ -85,8 +92,9 @@ inline void build_row(const BondTable &t, int i, const ActiveBondRows &r, Weight
     r.partner[to] = j;
     double w = 0.0, kw = 0.0;
     weights(kk, j, w, kw);
-    const double *x0i = r.x0 + kReferenceStride * (std::size_t) i, *x0j = r.x0 + kReferenceStride * (std::size_t) j;
-    for (int a = 0; a < D; a++) s[a] += w * (x0j[a] - x0i[a]);
+    double X[D];
+    reference_difference<D>(r.x0, i, j, X);
+    for (int a = 0; a < D; a++) s[a] += w * X[a];
     r.w[to] = w;
     r.k[to] = kw;
     n++;
@@ -105,9 +113,7 @@ template <int D> inline void to_columns(const double *block, double *columns)
 // X_ij of row entry m of particle i (D values): x0_j - x0_i
 template <int D> inline void row_reference_vector(const ActiveBonds &a, int i, int m, double *X)
 {
-  const double *x0i = a.x0 + kReferenceStride * (std::size_t) i;
-  const double *x0j = a.x0 + kReferenceStride * (std::size_t) a.partner[a.row(i) + m];
-  for (int p = 0; p < D; p++) X[p] = x0j[p] - x0i[p];
+  reference_difference<D>(a.x0, i, a.partner[a.row(i) + m], X);
 }
 
 // g_ij of row entry m of particle i (D values): w_ij X_ij
