@@ -665,11 +665,17 @@ template <int D> void PairGPDBond::update_corrections()
     const gpd::Mat<D> M = gpd::load_block<D>(m);
     gpd::Mat<D> L;
     const bool material = solid->has_material(atom->type[i]);
-    const bool ok = material && gpd::correction_from_shape<D>(M, L);
+    // a free fragment stays one: its bonds only break, and a smaller support that spans the
+    // directions again would give it a deformation gradient from partners that moved freely
+    // while it had none (a particle of a compressed specimen regaining 17 J at once, a disc
+    // particle 81 J; decisions page)
+    const bool was_fragment = bonds->flag(i, fragment_mask);
+    const bool ok = material && !was_fragment && gpd::correction_from_shape<D>(M, L);
     stiffness[i] = gpd::stiffness_factor(t, i, solid->kernel());
     // bonds that span too few directions: a thin particle if damage broke none of them (its
     // support is the body's shape: flaws and surfaces), else a free fragment (theory §2.4)
-    const bool thin_i = !ok && material && stiffness[i] == 1.0 && gpd::thin_correction_from_shape<D>(M, L) > 0;
+    const bool thin_i =
+        !ok && material && !was_fragment && stiffness[i] == 1.0 && gpd::thin_correction_from_shape<D>(M, L) > 0;
     if (!ok && !thin_i) L.setZero();
     gpd::store_correction<D>(L, lcorr + 9 * (size_t) i);
     bonds->clear_flag(i, stale_mask);
