@@ -12,25 +12,22 @@ on the test's few cases.  Reported per impact, in % of the initial kinetic energ
   work of the contact forces on the particles, theory eq. 27b); target <= 1 %;
 * account: the same for pe + ke - W_c + E_rel (E_rel: fix gpd/damage output 5); target <= 1 %;
 * break spike: the largest energy that breaks put into the particles in one step (the largest
-  one-step fall of E_rel: a particle left with a few bonds whose deformation gradient from
-  them is far from that of its old support);
+  one-step fall of E_rel; up to 65 % of ke0 while a free fragment could regain a stress,
+  doc/decisions.rst "A free fragment stays one");
 * the bonds broken at the end.
 
     .venv/bin/python bench/impact_energy/run.py [--plugin-dir DIR] [--tag NAME]
 
 --plugin-dir runs another build of the plugin (a folder with gpdplugin.so and a potentials
 link, as GPD_PLUGIN_DIR); the tag names the results (results_<tag>.json/.md next to this
-script; default: results.json/.md).  About a minute on one core.
+script; default: results.json/.md).  About 20 s on one core.
 """
 
 import argparse
 import json
-import os
 import pathlib
 import sys
 import tempfile
-
-import numpy as np
 
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
@@ -44,10 +41,6 @@ CASES = [(50, f) for f in (0.40, 0.45, 0.50, 0.51, 0.55, 0.60, 0.65, 0.68, 0.70,
         [(v, f) for v in (500, 2000) for f in (0.45, 0.68, 0.85)]
 
 
-def largest_rise(y, scale, window=10):
-    return float(np.max(y[window:] - y[:-window]) / scale)
-
-
 def impact(workdir, v, dtf, env):
     path = workdir / f"impact_{v}_{dtf}"
     path.mkdir()
@@ -59,9 +52,9 @@ def impact(workdir, v, dtf, env):
         raise RuntimeError(f"impact {v} m/s, dt factor {dtf} failed:\n{res.stdout[-2000:]}{res.stderr[-2000:]}")
     d = test_impact.energy_rows(gpdtest.log_text(path / "log.lammps"))
     ke0 = d[0, 2]
-    released = d[:, 6]
-    return dict(v=v, dtf=dtf, contact_work=100 * largest_rise(d[:, 3], ke0), account=100 * largest_rise(d[:, 4], ke0),
-                break_spike=100 * float(max(0.0, -np.min(np.diff(released))) / ke0),
+    return dict(v=v, dtf=dtf, contact_work=100 * float(test_impact.largest_rise(d[:, 3], ke0)),
+                account=100 * float(test_impact.largest_rise(d[:, 4], ke0)),
+                break_spike=100 * test_impact.break_spike(d),
                 contact_work_total=float(d[-1, 3] / ke0), breaks=int(d[-1, 7] + d[-1, 8]))
 
 
@@ -70,6 +63,9 @@ def main():
     ap.add_argument("--plugin-dir", help="folder with the gpdplugin.so to run (GPD_PLUGIN_DIR)")
     ap.add_argument("--tag", default="", help="suffix of the result files")
     args = ap.parse_args()
+    if args.plugin_dir and not (pathlib.Path(args.plugin_dir) / "gpdplugin.so").is_file():
+        ap.error(f"--plugin-dir {args.plugin_dir}: no gpdplugin.so there; give the folder of a built plugin "
+                 "(e.g. a CMake build directory with a 'potentials' link)")
     env = {"GPD_PLUGIN_DIR": str(pathlib.Path(args.plugin_dir).resolve())} if args.plugin_dir else {}
     info = benchlib.machine_info()
     rows = []

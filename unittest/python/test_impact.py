@@ -14,7 +14,11 @@ Expectations (DESIGN: contacts are ideal plastic, they only dissipate):
 - the contact work W_c itself never rises by more than 1 % of it over any 10 steps: the
   contacts add no energy; known miss at 50 m/s, dt factor 0.45 (a strict xfail): the crack-face pairs put
   energy in after bursts of breaks (theory §4.4, "Known limitation");
-- the total momentum is unchanged (every contact force acts on both particles).
+- the total momentum is unchanged (every contact force acts on both particles);
+- breaks release elastic energy: the energy that the breaks of one step put into the particles
+  (a fall of E_rel) is never more than 1 % of ke0 (a free fragment that regained a stress from
+  partners that had moved freely put 6.2 % in at dt factor 0.8; decisions, "A free fragment
+  stays one").
 (The test sampled every tenth step before and saw none of the misses.)
 """
 
@@ -83,6 +87,11 @@ def largest_rise(y, ke0):
     return np.max(y[10:] - y[:-10]) / ke0
 
 
+def break_spike(d):
+    """The largest energy the breaks of one step put into the particles (a fall of E_rel), / ke0."""
+    return max(0.0, -float(np.min(np.diff(d[:, 6])))) / d[0, 2]
+
+
 @pytest.mark.parametrize("v,dtf", CASES)
 def test_energy_account_closes(tmp_path_factory, v, dtf):
     d = impact(tmp_path_factory, v, dtf)
@@ -109,3 +118,10 @@ def test_contacts_add_no_energy(tmp_path_factory, v, dtf):
           f"{100 * largest_rise(contact_work, ke0):.3f} % of ke0; in all {contact_work[-1] / ke0:.3f} ke0")
     assert contact_work[-1] < 0.0            # over the impact the contacts take energy out
     assert largest_rise(contact_work, ke0) <= 0.01
+
+
+@pytest.mark.parametrize("v,dtf", CASES)
+def test_breaks_put_no_energy_in(tmp_path_factory, v, dtf):
+    spike = break_spike(impact(tmp_path_factory, v, dtf))
+    print(f"v {v} m/s, dtf {dtf}: breaks put at most {100 * spike:.3f} % of ke0 into the particles in one step")
+    assert spike <= 0.01
