@@ -330,7 +330,7 @@ void FixGPDBonds::create_bonds()
     for (int k = 0; k < npartner[i]; k++) {
       partner[i][k] = found[k].tag;
       len[i][k] = gpd::reference_length(found[k].d);
-      bits[i][k] = gpd::bond_bits::kIntact;
+      bits[i][k] = (gpd::BondBits) gpd::bond_bits::kIntact;
     }
   }
   bonds_created = true;
@@ -458,7 +458,7 @@ void FixGPDBonds::check_new_atoms()
 void FixGPDBonds::break_bond(int i, int k, gpd::BreakReason why, bool deferred)
 {
   if (deferred) {
-    bits[i][k] |= gpd::break_bits(why) | gpd::bond_bits::kPending;
+    bits[i][k] = (gpd::BondBits) (bits[i][k] | gpd::break_bits(why) | gpd::bond_bits::kPending);
     any_deferred = true;
     // the atoms to visit when the breaks are applied, valid while the local indices are
     // (until the next reneighbouring: then every atom is scanned)
@@ -469,7 +469,7 @@ void FixGPDBonds::break_bond(int i, int k, gpd::BreakReason why, bool deferred)
     if (deferred_atoms.empty() || deferred_atoms.back() != i) deferred_atoms.push_back(i);
     deferred_uncommitted += 1.0;
   } else {
-    bits[i][k] = (bits[i][k] & ~gpd::bond_bits::kIntact) | gpd::break_bits(why);
+    bits[i][k] = (gpd::BondBits) ((bits[i][k] & ~gpd::bond_bits::kIntact) | gpd::break_bits(why));
   }
   // clients recompute what depends on the bond (D_i now; the pair's correction, from the
   // same intact bonds until the deferred break is applied)
@@ -503,7 +503,7 @@ void FixGPDBonds::apply_deferred_breaks()
   auto apply = [&](int i) {
     for (int k = 0; k < npartner[i]; k++)
       if (bits[i][k] & gpd::bond_bits::kPending) {
-        bits[i][k] &= ~mask;
+        bits[i][k] = (gpd::BondBits) (bits[i][k] & ~mask);
         state[i] |= changed;
       }
   };
@@ -792,7 +792,7 @@ void FixGPDBonds::copy_arrays(int i, int j, int)
   if (n > 0) {
     std::memcpy(partner[j], partner[i], n * sizeof(tagint));
     std::memcpy(len[j], len[i], n * sizeof(double));
-    std::memcpy(bits[j], bits[i], n * sizeof(int));
+    std::memcpy(bits[j], bits[i], n * sizeof(gpd::BondBits));
   }
   for (Column &c : columns) {
     const int w = c.per_bond ? c.width * n : c.width;
@@ -843,7 +843,7 @@ int FixGPDBonds::unpack_atom(int i, const double *buf)
   for (int k = 0; k < npartner[i]; k++) {
     partner[i][k] = (tagint) ubuf(buf[m++]).i;
     len[i][k] = buf[m++];
-    bits[i][k] = (int) buf[m++];
+    bits[i][k] = (gpd::BondBits) buf[m++];
     if (bits[i][k] & gpd::bond_bits::kPending) any_deferred = true;
     for (Column &c : columns)
       if (c.per_bond)
@@ -925,7 +925,8 @@ double FixGPDBonds::memory_usage()
       bond_cols += c.width;
   const double rows = grown;
   double bytes = rows * (2.0 * sizeof(int) + (3.0 + atom_cols) * sizeof(double));
-  bytes += (double) bond_grown * maxbond * (sizeof(tagint) + sizeof(int) + (1.0 + bond_cols) * sizeof(double));
+  bytes += (double) bond_grown * maxbond *
+      (sizeof(**partner) + sizeof(**bits) + sizeof(**len) + bond_cols * sizeof(double));
   bytes += (double) index.capacity() * sizeof(int);
   return bytes;
 }

@@ -96,7 +96,7 @@ class FixGPDBonds : public Fix {
   const double *reference_box() const { return prd0; }    // box lengths when the bonds were made
   int bond_bits(int i, int k) const { return bits[i][k]; }
   bool intact(int i, int k) const { return bits[i][k] & gpd::bond_bits::kIntact; }
-  void set_bond_bits(int i, int k, int set, int clear) { bits[i][k] = (bits[i][k] | set) & ~clear; }
+  void set_bond_bits(int i, int k, int set, int clear) { bits[i][k] = (gpd::BondBits) ((bits[i][k] | set) & ~clear); }
 
   // Whether local or ghost atoms i, j were within the bond reach of each other in the reference
   // configuration (the predicate the bonds were created with; ghosts' reference positions as
@@ -177,8 +177,8 @@ class FixGPDBonds : public Fix {
   int maxbond;    // slots per atom, the same on every rank
   int *npartner;
   tagint **partner;
-  double **len;    // |X_ij| per slot (X_ij itself comes from the reference positions x0)
-  int **bits;      // gpd::bond_bits
+  double **len;     // |X_ij| per slot, single precision (X_ij itself comes from the reference positions x0)
+  gpd::BondBits **bits;    // gpd::bond_bits, one byte per slot
   int *state;      // flags
   double **x0;     // reference position (unwrapped, at bond creation), local + ghost
   std::vector<int> index;    // partner local index per slot of local atoms, -1 if not known

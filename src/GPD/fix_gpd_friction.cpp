@@ -40,7 +40,7 @@ constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 
 FixGPDFriction::FixGPDFriction(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), contact_distance(0.0), use_bodies(false), prescribed_bit(0), pair(nullptr), bonds(nullptr),
-    list(nullptr), list_built(-1), nmax(0), vf(nullptr), normal(nullptr), mass_of(nullptr), ncontact(nullptr), fcontact(nullptr), fdot(nullptr), col_face(-1),
+    list(nullptr), list_built(-1), nmax(0), nmax_work(0), vf(nullptr), normal(nullptr), mass_of(nullptr), ncontact(nullptr), fcontact(nullptr), fdot(nullptr), col_face(-1),
     col_force(-1), forces_step(-1), fallback(false), idle(false), work(0.0), nstick(0.0), nslip(0.0)
 {
   if (narg < 5 || strcmp(arg[3], "mu_k") != 0)
@@ -152,18 +152,27 @@ int FixGPDFriction::setmask()
   return POST_FORCE;
 }
 
+// The output (contact force per atom) exists from the start; the work arrays only once a
+// step has contacts to solve (a body without cracks or bodies pays nothing for them).
 void FixGPDFriction::grow()
 {
   if (atom->nmax <= nmax) return;
   nmax = atom->nmax;
-  memory->grow(vf, nmax, 3, "gpd/friction:vf");
-  memory->grow(normal, nmax, 4, "gpd/friction:normal");
-  memory->grow(mass_of, nmax, "gpd/friction:mass");
-  memory->grow(ncontact, nmax, "gpd/friction:ncontact");
   memory->grow(fcontact, nmax, 3, "gpd/friction:fcontact");
-  memory->grow(fdot, nmax, 12, "gpd/friction:fdot");
   for (int i = 0; i < nmax; i++) fcontact[i][0] = fcontact[i][1] = fcontact[i][2] = 0.0;
   array_atom = fcontact;
+}
+
+void FixGPDFriction::grow_work()
+{
+  grow();
+  if (nmax <= nmax_work) return;
+  nmax_work = nmax;
+  memory->grow(vf, nmax_work, 3, "gpd/friction:vf");
+  memory->grow(normal, nmax_work, 4, "gpd/friction:normal");
+  memory->grow(mass_of, nmax_work, "gpd/friction:mass");
+  memory->grow(ncontact, nmax_work, "gpd/friction:ncontact");
+  memory->grow(fdot, nmax_work, 12, "gpd/friction:fdot");
 }
 
 void FixGPDFriction::init()
@@ -278,7 +287,7 @@ void FixGPDFriction::post_force(int)
     forces_step = -1;
     return;
   }
-  grow();
+  grow_work();
   const int nlocal = atom->nlocal;
   const int dim = domain->dimension;
   const double dt = update->dt;
@@ -683,5 +692,5 @@ void FixGPDFriction::restart(char *buf)
 
 double FixGPDFriction::memory_usage()
 {
-  return (double) nmax * 21 * sizeof(double);
+  return (double) nmax * 3 * sizeof(double) + (double) nmax_work * 18 * sizeof(double);
 }

@@ -62,7 +62,8 @@ class FixGPDFriction : public Fix {
   bool fragments;           // never-bonded contacts are searched this step
   std::vector<int> near_first, near;    // never-bonded candidates of each local atom (CSR)
 
-  int nmax;
+  int nmax;         // rows of fcontact
+  int nmax_work;    // rows of the work arrays (allocated at the first step with contacts)
   double **vf;          // predicted velocity v + dt f / m of local and ghost atoms (D values)
   double **normal;      // outward surface normal of body particles (zero inside a body), sharpness
   double *mass_of;      // mass of local and ghost atoms
@@ -88,6 +89,7 @@ class FixGPDFriction : public Fix {
   double nstick, nslip; // contacts sticking / slipping at the last step (each pair once)
 
   void grow();
+  void grow_work();
   template <int D> void surface_normals();
   template <int D> void face_rates();
   void never_bonded_candidates();

@@ -68,7 +68,7 @@ constexpr long long MAX_MATERIAL_FILE_BYTES = 16LL << 20;
 PairGPDBond::PairGPDBond(LAMMPS *lmp) :
     Pair(lmp), bonds(nullptr), col_correction(-1), col_stiffness(-1), stale_mask(0), fragment_mask(0), thin_mask(0),
     dt_stable(0.0), state_ready(false), bonds_made(false), masses_checked(false), restart_h(0.0), nmax(0),
-    defgrad(nullptr), astress(nullptr), fragment(nullptr), thin(nullptr), no_hourglass(nullptr), losing(nullptr), measure(nullptr), x0frame(nullptr), cache_stamp(-1), cache_nlocal(-1)
+    defgrad(nullptr), fragment(nullptr), thin(nullptr), no_hourglass(nullptr), losing(nullptr), measure(nullptr), x0frame(nullptr), cache_stamp(-1), cache_nlocal(-1)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -84,7 +84,6 @@ PairGPDBond::~PairGPDBond()
     memory->destroy(cutsq);
   }
   memory->destroy(defgrad);
-  memory->destroy(astress);
   memory->destroy(fragment);
   memory->destroy(thin);
   memory->destroy(no_hourglass);
@@ -511,7 +510,6 @@ void PairGPDBond::grow_work_arrays()
   if (atom->nmax <= nmax) return;
   nmax = atom->nmax;
   memory->destroy(defgrad);
-  memory->destroy(astress);
   memory->destroy(fragment);
   memory->destroy(thin);
   memory->destroy(no_hourglass);
@@ -519,7 +517,6 @@ void PairGPDBond::grow_work_arrays()
   memory->destroy(measure);
   memory->destroy(x0frame);
   memory->create(defgrad, nmax, 9, "pair:gpd_defgrad");
-  memory->create(astress, nmax, 9, "pair:gpd_astress");
   memory->create(fragment, nmax, "pair:gpd_fragment");
   memory->create(thin, nmax, "pair:gpd_thin");
   memory->create(no_hourglass, nmax, "pair:gpd_no_hourglass");
@@ -875,12 +872,17 @@ template <int D> void PairGPDBond::compute_dim()
   // the Cauchy stresses a fix asked for, from the same evaluation of the law (GPDSolidState::sigma)
   if (cauchy_wanted) cauchy_local.resize((size_t) 6 * nlocal);
   double *cauchy = cauchy_wanted ? cauchy_local.data() : nullptr;
+  // A_i straight into its padded columns (the padding lanes stay zero: written so here, and
+  // never by the communication below)
+  acolumns.resize((size_t) B * nall);
+  double *acol = acolumns.data();
 #if defined(_OPENMP)
 #pragma omp parallel for num_threads(nthreads) schedule(static)
 #endif
   for (int i = 0; i < nlocal; i++) {
     if (fragment[i]) {
-      gpd::store_block<D>(Mat::Zero(), astress[i]);
+      const double zero[D * D] = {};
+      gpd::to_columns<D>(zero, acol + (size_t) B * i);
       if (cauchy)
         for (int c = 0; c < 6; c++) cauchy[6 * (size_t) i + c] = 0.0;
       continue;
@@ -909,18 +911,15 @@ template <int D> void PairGPDBond::compute_dim()
       for (int d = 0; d < D; d++) f[i][d] += fh[d];
       P -= gpd::load_block<D>(Q) / (2.0 * Vi);
     }
-    gpd::store_block<D>(P * gpd::load_correction<D>(lcorr + 9 * (size_t) i), astress[i]);
+    double A[D * D];
+    gpd::store_block<D>(P * gpd::load_correction<D>(lcorr + 9 * (size_t) i), A);
+    gpd::to_columns<D>(A, acol + (size_t) B * i);
     if (energy_i) particle_energy[i] = Vi * w + e_hg;
   }
   cauchy_ready = cauchy != nullptr;
   comm_fields.clear();
-  comm_fields.add(astress[0], 9, D * D);
+  for (int c = 0; c < D; c++) comm_fields.add(acol + gpd::kColumnLanes<D> * c, B, D);
   comm->forward_comm(this, comm_fields.width());
-  acolumns.resize((size_t) B * nall);
-#if defined(_OPENMP)
-#pragma omp parallel for num_threads(nthreads) schedule(static)
-#endif
-  for (int i = 0; i < nall; i++) gpd::to_columns<D>(astress[i], &acolumns[(size_t) B * i]);
 
   // pass 3: pairwise antisymmetric bond forces, eq. (11), viscosity (eq. 16)
 #if defined(_OPENMP)
@@ -1253,7 +1252,7 @@ void PairGPDBond::read_restart(FILE *fp)
 
 double PairGPDBond::memory_usage()
 {
-  double bytes = (double) nmax * ((9 + 9 + 1 + gpd::kReferenceStride) * sizeof(double) + 4 * sizeof(int));
+  double bytes = (double) nmax * ((9 + 1 + gpd::kReferenceStride) * sizeof(double) + 4 * sizeof(int));
   bytes += (double) (row_count.capacity() + row_partner.capacity()) * sizeof(int);
   bytes += (double) (row_w.capacity() + row_k.capacity() + row_constants.capacity()) * sizeof(double);
   bytes += (double) (particle_energy.capacity() + particle_virial.capacity() + energy_before.capacity()) * sizeof(double);

@@ -105,7 +105,6 @@ class PairGPDBond : public Pair {
   // per-atom work arrays (local + ghost)
   int nmax;
   double **defgrad;    // F_i, D x D row-major in rows of 9
-  double **astress;    // A_i = (P_i + P_hg,i) L_i, D x D row-major in rows of 9
   int *fragment;       // 1 for free fragments and particles without material
   int *thin;           // 1 for thin particles (eqs. 6a-6c)
   int *no_hourglass;   // fragment or thin: no hourglass term on their bonds

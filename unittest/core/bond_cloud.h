@@ -18,7 +18,8 @@ template <int D> struct BondCloud {
   std::vector<gpd::Vec<D>> X;     // reference positions
   std::vector<double> measure;    // kernel measures V_i
   int slots = 0;
-  std::vector<int> count, partner, bits;
+  std::vector<int> count, partner;
+  std::vector<gpd::BondBits> bits;
   std::vector<double> ref, length, x0, g;    // ref: X_ij per slot, 3 values (for the tests)
 
   // broken(i, j): the bond i-j is created broken (symmetric predicate expected)

@@ -10,11 +10,13 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 
 namespace gpd {
 
-// Bits of a bond (one int per bond). A bond is intact until it breaks; a broken bond keeps
-// how it broke, and a bond cut by a pre-existing flaw is created broken with kFlaw.
+// Bits of a bond (one byte per bond: BondBits). A bond is intact until it breaks; a broken
+// bond keeps how it broke, and a bond cut by a pre-existing flaw is created broken with kFlaw.
+typedef std::uint8_t BondBits;
 namespace bond_bits {
 constexpr int kIntact = 1;
 constexpr int kBrokenTension = 2;
@@ -48,7 +50,7 @@ struct BondTable {
   const double *length = nullptr;  // per slot: |X_ij|, the reference length
   const double *x0 = nullptr;      // per particle (local and ghost): reference position, 3 values, unwrapped
   double period[3] = {0.0, 0.0, 0.0};    // box length of each periodic direction at bond creation, 0: not periodic
-  const int *bits = nullptr;       // per slot: bond_bits
+  const BondBits *bits = nullptr;  // per slot: bond_bits
 
   std::size_t slot(int i, int k) const { return (std::size_t) i * slots + k; }
   int bonds(int i) const { return count[i]; }
