@@ -4,6 +4,7 @@
 
 #include "fix_gpd_bonds.h"
 
+#include "cell_grid.h"
 #include "geometry.h"
 
 #include "atom.h"
@@ -12,8 +13,6 @@
 #include "error.h"
 #include "memory.h"
 #include "modify.h"
-#include "neigh_list.h"
-#include "neighbor.h"
 #include "update.h"
 
 #include <algorithm>
@@ -36,7 +35,7 @@ constexpr int SEEN_BIT = 1 << 30;
 }    // namespace
 
 FixGPDBonds::FixGPDBonds(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), bonds_created(false), configured(false), cutoff(0.0), list(nullptr), grown(0), bond_grown(0), stamp(0),
+    Fix(lmp, narg, arg), bonds_created(false), configured(false), cutoff(0.0), grown(0), bond_grown(0), stamp(0),
     prd0{0.0, 0.0, 0.0}, nbroken{0.0, 0.0, 0.0}, uncommitted{0.0, 0.0, 0.0}, any_deferred(false), maxbond(0), npartner(nullptr),
     partner(nullptr), len(nullptr), bits(nullptr), state(nullptr), x0(nullptr)
 {
@@ -98,17 +97,10 @@ void FixGPDBonds::init()
 {
   if (!bonds_created && !configured)
     error->all(FLERR, "Fix {}: no pair_style gpd/bond configured the bonds; use pair_style gpd/bond", style);
-  // the occasional list is only used once, to create the bonds at the first run
-  if (!bonds_created) neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL);
   // breaks waiting in a restart file, or from the last step of the previous run
   int mine = any_deferred ? 1 : 0, anywhere = 0;
   MPI_Allreduce(&mine, &anywhere, 1, MPI_INT, MPI_MAX, world);
   deferred_anywhere = anywhere > 0;
-}
-
-void FixGPDBonds::init_list(int, NeighList *ptr)
-{
-  list = ptr;
 }
 
 void FixGPDBonds::setup_post_neighbor()
@@ -246,7 +238,6 @@ bool FixGPDBonds::reference_vector(int i, int k, double *X) const
 void FixGPDBonds::create_bonds()
 {
   if (!configured) error->all(FLERR, "Fix {}: no pair_style gpd/bond configured the bonds", style);
-  if (!list) error->all(FLERR, "Fix {}: the neighbor list for bond creation was not built", style);
   if (domain->triclinic) error->all(FLERR, "pair_style gpd/bond does not support triclinic boxes");
 
   // pairs at exactly 2h on a lattice carry zero kernel weight; exclude them whatever the
@@ -269,12 +260,14 @@ void FixGPDBonds::create_bonds()
   for (int i = 0; i < nlocal; i++) domain->unmap(x[i], image[i], x0[i]);
   communicate_reference();
 
-  neighbor->build_one(list);
-  const int *ilist = list->ilist;
-  const int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
+  // the candidates: local and ghost atoms in the cells around each atom (positions x, whose
+  // nearest image of a partner is its reference vector at the first run); a grid, not a
+  // neighbour list of LAMMPS, which would keep about 125 partners per atom (0.5 kB) in
+  // pages the process keeps after the list is gone
   const int *type = atom->type;
   const tagint *tag = atom->tag;
+  gpd::CellGrid grid;
+  grid.build(nlocal + atom->nghost > 0 ? x[0] : nullptr, nlocal + atom->nghost, dim, cutoff);
 
   // Each particle's partners, sorted by tag (the same summation order on any number of
   // ranks), gathered twice into one reused buffer: once to size the slots, once to fill
@@ -287,9 +280,12 @@ void FixGPDBonds::create_bonds()
   std::vector<Candidate> found;
   auto gather = [&](int i) {
     found.clear();
-    for (int jj = 0; jj < numneigh[i]; jj++) {
-      const int j = firstneigh[i][jj] & NEIGHMASK;
-      if (!bonded(type[i], type[j])) continue;
+    grid.for_each_near(x[i], [&](int j) {
+      if (j == i || !bonded(type[i], type[j])) return;
+      // far in x: not the nearest image, or no partner (x and the reference differ by round-off)
+      double xsq = 0.0;
+      for (int d = 0; d < dim; d++) xsq += (x[j][d] - x[i][d]) * (x[j][d] - x[i][d]);
+      if (xsq > cutsq * (1.0 + 1.0e-6)) return;
       Candidate c{tag[j], {0.0, 0.0, 0.0}};
       double rsq = 0.0;
       for (int d = 0; d < dim; d++) {
@@ -298,7 +294,7 @@ void FixGPDBonds::create_bonds()
         rsq += c.d[d] * c.d[d];
       }
       if (rsq < cutsq && rsq > 0.0) found.push_back(c);
-    }
+    });
     std::sort(found.begin(), found.end(), [](const Candidate &a, const Candidate &b) { return a.tag < b.tag; });
     found.erase(std::unique(found.begin(), found.end(),
                             [](const Candidate &a, const Candidate &b) { return a.tag == b.tag; }),
@@ -306,8 +302,8 @@ void FixGPDBonds::create_bonds()
   };
   int mymax = 0;
   bigint mycount = 0;
-  for (int ii = 0; ii < list->inum; ii++) {
-    gather(ilist[ii]);
+  for (int i = 0; i < nlocal; i++) {
+    gather(i);
     mymax = std::max(mymax, (int) found.size());
     mycount += found.size();
   }
@@ -323,8 +319,7 @@ void FixGPDBonds::create_bonds()
     npartner[i] = 0;
     state[i] = changed | SEEN_BIT;
   }
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = ilist[ii];
+  for (int i = 0; i < nlocal; i++) {
     gather(i);
     npartner[i] = (int) found.size();
     for (int k = 0; k < npartner[i]; k++) {

@@ -40,7 +40,6 @@ class FixGPDBonds : public Fix {
 
   int setmask() override;
   void init() override;
-  void init_list(int, class NeighList *) override;
   void setup_post_neighbor() override;
   void post_neighbor() override;
   void min_setup(int) override {}
@@ -159,7 +158,6 @@ class FixGPDBonds : public Fix {
   bool configured;
   double cutoff;
   gpd::TypePairTable<int> bonded;
-  class NeighList *list;
   int grown;         // per-atom rows allocated so far (local + ghost: atom->nmax)
   int bond_grown;    // rows of the per-bond arrays: local atoms only (ghosts carry no bonds)
   int stamp;

@@ -640,16 +640,16 @@ void FixGPDDamage::set_face_normal(const GPDSolidState &solid, int i, int j, siz
   N[0] = N[1] = N[2] = 0.0;
   if (solid.dim == 2) {
     gpd::Mat<2> Fbar;
-    if (!gpd::mean_deformation_gradient<2>(gpd::load_block<2>(solid.F + 9 * (size_t) i), !solid.has_gradient(i),
-                                           gpd::load_block<2>(solid.F + 9 * (size_t) j), !solid.has_gradient(j), Fbar))
+    if (!gpd::mean_deformation_gradient<2>(solid.deformation<2>(i), !solid.has_gradient(i),
+                                           solid.deformation<2>(j), !solid.has_gradient(j), Fbar))
       Fbar.setIdentity();
     const gpd::Vec<2> NN = gpd::face_reference_normal<2>(Fbar, gpd::Vec<2>(m[0], m[1]));
     N[0] = NN[0];
     N[1] = NN[1];
   } else {
     gpd::Mat3 Fbar;
-    if (!gpd::mean_deformation_gradient<3>(gpd::load_block<3>(solid.F + 9 * (size_t) i), !solid.has_gradient(i),
-                                           gpd::load_block<3>(solid.F + 9 * (size_t) j), !solid.has_gradient(j), Fbar))
+    if (!gpd::mean_deformation_gradient<3>(solid.deformation<3>(i), !solid.has_gradient(i),
+                                           solid.deformation<3>(j), !solid.has_gradient(j), Fbar))
       Fbar.setIdentity();
     const gpd::Vec3 NN = gpd::face_reference_normal<3>(Fbar, m);
     for (int d = 0; d < 3; d++) N[d] = NN[d];

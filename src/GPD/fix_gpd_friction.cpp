@@ -583,8 +583,8 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
       const double *Nr = faces ? faces + 3 * ((size_t) i * bonds->slots() + k) : nullptr;
       gpd::Mat<D> Fbar;
       if (Nr && (Nr[0] != 0.0 || Nr[1] != 0.0 || Nr[2] != 0.0) &&
-          gpd::mean_deformation_gradient<D>(gpd::load_block<D>(solid.F + 9 * (size_t) i), !solid.has_gradient(i),
-                                            gpd::load_block<D>(solid.F + 9 * (size_t) j), !solid.has_gradient(j), Fbar)) {
+          gpd::mean_deformation_gradient<D>(solid.template deformation<D>(i), !solid.has_gradient(i),
+                                            solid.template deformation<D>(j), !solid.has_gradient(j), Fbar)) {
         gpd::Mat<D> Fbar_dot;
         gpd::mean_deformation_gradient<D>(gpd::load_block<D>(fdot[i]), !solid.has_gradient(i), gpd::load_block<D>(fdot[j]),
                                           !solid.has_gradient(j), Fbar_dot);

@@ -68,7 +68,7 @@ constexpr long long MAX_MATERIAL_FILE_BYTES = 16LL << 20;
 PairGPDBond::PairGPDBond(LAMMPS *lmp) :
     Pair(lmp), bonds(nullptr), col_correction(-1), col_stiffness(-1), stale_mask(0), fragment_mask(0), thin_mask(0),
     dt_stable(0.0), state_ready(false), bonds_made(false), masses_checked(false), restart_h(0.0), nmax(0),
-    defgrad(nullptr), fragment(nullptr), thin(nullptr), no_hourglass(nullptr), losing(nullptr), measure(nullptr), x0frame(nullptr), cache_stamp(-1), cache_nlocal(-1)
+    fragment(nullptr), thin(nullptr), no_hourglass(nullptr), losing(nullptr), measure(nullptr), x0frame(nullptr), cache_stamp(-1), cache_nlocal(-1)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -83,7 +83,6 @@ PairGPDBond::~PairGPDBond()
     memory->destroy(setflag);
     memory->destroy(cutsq);
   }
-  memory->destroy(defgrad);
   memory->destroy(fragment);
   memory->destroy(thin);
   memory->destroy(no_hourglass);
@@ -509,14 +508,12 @@ void PairGPDBond::grow_work_arrays()
 {
   if (atom->nmax <= nmax) return;
   nmax = atom->nmax;
-  memory->destroy(defgrad);
   memory->destroy(fragment);
   memory->destroy(thin);
   memory->destroy(no_hourglass);
   memory->destroy(losing);
   memory->destroy(measure);
   memory->destroy(x0frame);
-  memory->create(defgrad, nmax, 9, "pair:gpd_defgrad");
   memory->create(fragment, nmax, "pair:gpd_fragment");
   memory->create(thin, nmax, "pair:gpd_thin");
   memory->create(no_hourglass, nmax, "pair:gpd_no_hourglass");
@@ -722,7 +719,7 @@ template <int D> void PairGPDBond::energy_before_breaks()
     if (!fragment[i]) {    // as pass 2 of compute_dim() evaluates it
       Mat P;
       double w = 0.0;
-      solid->piola<D>(gpd::load_block<D>(defgrad[i]), type[i], stiffness[i], P, w);
+      solid->piola<D>(gpd::from_columns<D>(&fcolumns[(size_t) gpd::kColumnBlock<D> * i]), type[i], stiffness[i], P, w);
       e = solid->thickness_factor() * measure[i] * w;
       if (hourglass && !thin[i]) {
         double Q[D * D], fh[D];
@@ -735,8 +732,8 @@ template <int D> void PairGPDBond::energy_before_breaks()
   }
 }
 
-// Pass 1 for local particle i (eq. 6): its fragment flag, and F_i into defgrad[i] (F = I for
-// a free fragment or a particle without material).
+// Pass 1 for local particle i (eq. 6): its fragment flag, and F_i into its padded columns
+// (F = I for a free fragment or a particle without material; fcolumns sized for all atoms).
 template <int D> gpd::Mat<D> PairGPDBond::deformation_of(const gpd::ActiveBonds &a, int i)
 {
   using Mat = gpd::Mat<D>;
@@ -744,7 +741,7 @@ template <int D> gpd::Mat<D> PairGPDBond::deformation_of(const gpd::ActiveBonds 
   thin[i] = !fragment[i] && bonds->flag(i, thin_mask);
   no_hourglass[i] = fragment[i] || thin[i];
   if (fragment[i]) {
-    gpd::store_block<D>(Mat::Identity(), defgrad[i]);
+    store_deformation<D>(i, Mat::Identity());
     return Mat::Identity();
   }
   double G[D * D];
@@ -752,32 +749,36 @@ template <int D> gpd::Mat<D> PairGPDBond::deformation_of(const gpd::ActiveBonds 
   const Mat L = gpd::load_correction<D>(bonds->atom_column(col_correction) + 9 * (size_t) i);
   Mat F = gpd::deformation_gradient<D>(gpd::load_block<D>(G), L);
   if (thin[i]) F = solid->complete_thin_gradient<D>(F, L, atom->type[i]);    // eqs. 6b-6c
-  gpd::store_block<D>(F, defgrad[i]);
+  store_deformation<D>(i, F);
   return F;
 }
 
-// F and the fragment flags (and the losing flags, before breaks are applied) to the ghosts;
-// the padded columns of F for the hourglass pass
+// F_i of a local atom into its padded columns (the padding lanes zero: the communication
+// writes only the D lanes of each column)
+template <int D> void PairGPDBond::store_deformation(int i, const gpd::Mat<D> &F)
+{
+  double block[D * D];
+  gpd::store_block<D>(F, block);
+  gpd::to_columns<D>(block, &fcolumns[(size_t) gpd::kColumnBlock<D> * i]);
+}
+
+// the padded columns of F of every local and ghost atom, before pass 1 fills the local ones
+template <int D> void PairGPDBond::size_deformation()
+{
+  fcolumns.resize((size_t) gpd::kColumnBlock<D> * (atom->nlocal + atom->nghost));
+}
+
+// F and the fragment flags (and the losing flags, before breaks are applied) to the ghosts
 template <int D> void PairGPDBond::send_deformation(bool with_losing)
 {
   comm_fields.clear();
-  comm_fields.add(defgrad[0], 9, D * D);
+  for (int c = 0; c < D; c++) comm_fields.add(fcolumns.data() + gpd::kColumnLanes<D> * c, gpd::kColumnBlock<D>, D);
   comm_fields.add(fragment, 1, 1);
   comm_fields.add(thin, 1, 1);
   if (with_losing) comm_fields.add(losing, 1, 1);
   comm->forward_comm(this, comm_fields.width());
   const int nall = atom->nlocal + atom->nghost;
   for (int i = atom->nlocal; i < nall; i++) no_hourglass[i] = fragment[i] || thin[i];
-  if (params.c_hourglass > 0.0) {
-    constexpr int B = gpd::kColumnBlock<D>;
-    fcolumns.resize((size_t) B * nall);
-    const int nthreads = threads();
-    (void) nthreads;
-#if defined(_OPENMP)
-#pragma omp parallel for num_threads(nthreads) schedule(static)
-#endif
-    for (int i = 0; i < nall; i++) gpd::to_columns<D>(defgrad[i], &fcolumns[(size_t) B * i]);
-  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -800,7 +801,9 @@ template <int D> void PairGPDBond::compute_dim()
   using Vec = gpd::Vec<D>;
   using Mat = gpd::Mat<D>;
 
+  constexpr int B = gpd::kColumnBlock<D>;
   grow_work_arrays();
+  size_deformation<D>();
   if (cache_stamp != bonds->topology_stamp() || cache_nlocal != atom->nlocal) rebuild_cache<D>();
   update_corrections<D>();
   // Bonds broken at the end of the last step leave the solid here, at a step's force
@@ -847,19 +850,18 @@ template <int D> void PairGPDBond::compute_dim()
 #endif
   for (int i = 0; i < nlocal; i++) {
     // a particle that keeps its bonds has F from before the breaks, from the same bonds
-    const Mat F = releasing && !losing[i] ? gpd::load_block<D>(defgrad[i]) : deformation_of<D>(a, i);
+    const Mat F = releasing && !losing[i] ? gpd::from_columns<D>(&fcolumns[(size_t) B * i]) : deformation_of<D>(a, i);
     if (fragment[i]) continue;
     const double J = F.determinant();
     if (!F.allFinite() || !(J < HUGE_VAL) || (!(J > 0.0) && stiffness[i] == 1.0)) first_bad = std::min(first_bad, i);
   }
   if (first_bad < nlocal) {
-    const Mat F = gpd::load_block<D>(defgrad[first_bad]);
+    const Mat F = gpd::from_columns<D>(&fcolumns[(size_t) B * first_bad]);
     const double J = F.determinant();
     inverted_particle(first_bad, J, F.allFinite() && J < HUGE_VAL);
   }
   send_deformation<D>(false);
   const int nall = nlocal + atom->nghost;
-  constexpr int B = gpd::kColumnBlock<D>;
   const gpd::BondLoops<D> &loops = bond_loops<D>();
 
   // pass 2: stress P (eq. 9) and hourglass stress (eq. 13) -> A = (P + P_hg) L; the direct
@@ -887,7 +889,7 @@ template <int D> void PairGPDBond::compute_dim()
         for (int c = 0; c < 6; c++) cauchy[6 * (size_t) i + c] = 0.0;
       continue;
     }
-    const Mat Fi = gpd::load_block<D>(defgrad[i]);
+    const Mat Fi = gpd::from_columns<D>(&fcolumns[(size_t) B * i]);
     Mat P;
     double w = 0.0;
     if (cauchy) {
@@ -966,7 +968,7 @@ template <int D> void PairGPDBond::compute_dim()
   if (virial_in_passes)
     sum_virial();
   else if (vflag_either)
-    tally_virial<D>(!hourglass);
+    tally_virial<D>();
 }
 
 // -W / 2 into a particle's virial (Voigt order xx, yy, zz, xy, xz, yz), W = sum_j x_ij (x) f_ij
@@ -995,7 +997,7 @@ void PairGPDBond::sum_virial()
 
 // pair virial sum over bonds of -(x_ij (x) f_ij) / 2 from each end (theory §2.8), f_ij the
 // whole force of the bond on i: stress, hourglass (eq. 12) and viscous (eq. 16) parts
-template <int D> void PairGPDBond::tally_virial(bool need_fcolumns)
+template <int D> void PairGPDBond::tally_virial()
 {
   using Vec = gpd::Vec<D>;
   const gpd::ActiveBonds a = rows();
@@ -1005,12 +1007,6 @@ template <int D> void PairGPDBond::tally_virial(bool need_fcolumns)
   const int nlocal = atom->nlocal;
   const bool viscous = solid->viscous();
   particle_virial.assign((size_t) 6 * nlocal, 0.0);
-  const int nall = nlocal + atom->nghost;
-  constexpr int B = gpd::kColumnBlock<D>;
-  if (need_fcolumns) {    // pass 2 made them when it had hourglass terms
-    fcolumns.resize((size_t) B * nall);
-    for (int i = 0; i < nall; i++) gpd::to_columns<D>(defgrad[i], &fcolumns[(size_t) B * i]);
-  }
   const int nthreads = threads();
   (void) nthreads;
 #if defined(_OPENMP)
@@ -1106,7 +1102,7 @@ GPDSolidState PairGPDBond::state() const
   GPDSolidState s;
   s.model = solid.get();
   s.dim = domain->dimension;
-  s.F = defgrad ? defgrad[0] : nullptr;
+  s.F = fcolumns.empty() ? nullptr : fcolumns.data();
   s.fragment = fragment;
   s.thin = thin;
   s.stiffness = bonds ? bonds->atom_column(col_stiffness) : nullptr;
@@ -1123,8 +1119,15 @@ void GPDSolidState::deformation_gradient(int i, double F9[9]) const
 {
   for (int c = 0; c < 9; c++) F9[c] = 0.0;
   F9[8] = 1.0;
-  for (int a = 0; a < dim; a++)
-    for (int b = 0; b < dim; b++) F9[3 * a + b] = F[9 * (size_t) i + dim * a + b];
+  if (dim == 2) {
+    const gpd::Mat<2> m = deformation<2>(i);
+    for (int a = 0; a < 2; a++)
+      for (int b = 0; b < 2; b++) F9[3 * a + b] = m(a, b);
+  } else {
+    const gpd::Mat<3> m = deformation<3>(i);
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) F9[3 * a + b] = m(a, b);
+  }
 }
 
 void GPDSolidState::cauchy_stress(int i, int type, double sigma[6]) const
@@ -1135,9 +1138,8 @@ void GPDSolidState::cauchy_stress(int i, int type, double sigma[6]) const
   }
   for (int c = 0; c < 6; c++) sigma[c] = 0.0;
   if (fragment[i]) return;    // fragment or not a GPD particle
-  const double *Fi = F + 9 * (size_t) i;
-  const gpd::Mat3 s = dim == 2 ? model->cauchy<2>(gpd::load_block<2>(Fi), type, stiffness[i])
-                               : model->cauchy<3>(gpd::load_block<3>(Fi), type, stiffness[i]);
+  const gpd::Mat3 s = dim == 2 ? model->cauchy<2>(deformation<2>(i), type, stiffness[i])
+                               : model->cauchy<3>(deformation<3>(i), type, stiffness[i]);
   const gpd::Voigt6 vgt = gpd::to_voigt(s);
   for (int k = 0; k < 6; k++) sigma[k] = vgt[k];
 }
@@ -1252,7 +1254,7 @@ void PairGPDBond::read_restart(FILE *fp)
 
 double PairGPDBond::memory_usage()
 {
-  double bytes = (double) nmax * ((9 + 1 + gpd::kReferenceStride) * sizeof(double) + 4 * sizeof(int));
+  double bytes = (double) nmax * ((1 + gpd::kReferenceStride) * sizeof(double) + 4 * sizeof(int));
   bytes += (double) (row_count.capacity() + row_partner.capacity()) * sizeof(int);
   bytes += (double) (row_w.capacity() + row_k.capacity() + row_constants.capacity()) * sizeof(double);
   bytes += (double) (particle_energy.capacity() + particle_virial.capacity() + energy_before.capacity()) * sizeof(double);

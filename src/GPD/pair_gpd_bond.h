@@ -31,7 +31,13 @@ namespace LAMMPS_NS {
 struct GPDSolidState {
   const gpd::SolidModel *model = nullptr;
   int dim = 0;
-  const double *F = nullptr;           // deformation gradient, D x D row-major, rows of 9
+  // deformation gradient of local and ghost atoms as padded columns (gpd::kColumnBlock<D>
+  // doubles per atom, as the bond loops read it): deformation<D>(i)
+  const double *F = nullptr;
+  template <int D> gpd::Mat<D> deformation(int i) const
+  {
+    return gpd::from_columns<D>(F + (size_t) gpd::kColumnBlock<D> * i);
+  }
   const int *fragment = nullptr;       // 1: free fragment or no material (F = I, no stress)
   const int *thin = nullptr;           // 1: thin particle (bar or membrane, eqs. 6a-6c): F completed
   const double *stiffness = nullptr;   // g_i = 1 - D_i^f (eq. 10c)
@@ -104,7 +110,6 @@ class PairGPDBond : public Pair {
 
   // per-atom work arrays (local + ghost)
   int nmax;
-  double **defgrad;    // F_i, D x D row-major in rows of 9
   int *fragment;       // 1 for free fragments and particles without material
   int *thin;           // 1 for thin particles (eqs. 6a-6c)
   int *no_hourglass;   // fragment or thin: no hourglass term on their bonds
@@ -127,7 +132,8 @@ class PairGPDBond : public Pair {
   // asked for them in its init(); `cauchy_ready`: computed with the current forces
   bool cauchy_wanted = false, cauchy_ready = false;
   std::vector<double> cauchy_local;
-  std::vector<double> fcolumns, acolumns;    // F_i and A_i of local and ghost atoms as columns
+  // F_i and A_i of local and ghost atoms as padded columns (the only copy of each)
+  std::vector<double> fcolumns, acolumns;
   // released energy (theory §3.6, eq. 24d): the local particles whose energy the applied breaks change,
   // their energy before the breaks, and whether a particle is one of them
   std::vector<int> break_atoms, release_set;
@@ -143,7 +149,9 @@ class PairGPDBond : public Pair {
   template <int D> void energy_before_breaks();
   template <int D> gpd::Mat<D> deformation_of(const gpd::ActiveBonds &a, int i);
   template <int D> void send_deformation(bool with_losing);
-  template <int D> void tally_virial(bool need_fcolumns);
+  template <int D> void size_deformation();
+  template <int D> void store_deformation(int i, const gpd::Mat<D> &F);
+  template <int D> void tally_virial();
   template <int D> static void add_virial(const double *W, double *vv);
   void sum_virial();
   template <int D> void build_row(const gpd::BondTable &t, int i);

@@ -110,6 +110,16 @@ template <int D> inline void to_columns(const double *block, double *columns)
     for (int l = 0; l < L; l++) columns[L * c + l] = l < D ? block[D * l + c] : 0.0;
 }
 
+// The D x D matrix held as padded columns by to_columns.
+template <int D> inline Mat<D> from_columns(const double *columns)
+{
+  constexpr int L = kColumnLanes<D>;
+  Mat<D> m;
+  for (int c = 0; c < D; c++)
+    for (int l = 0; l < D; l++) m(l, c) = columns[L * c + l];
+  return m;
+}
+
 // X_ij of row entry m of particle i (D values): x0_j - x0_i
 template <int D> inline void row_reference_vector(const ActiveBonds &a, int i, int m, double *X)
 {
