@@ -1,6 +1,6 @@
 // A uniform grid of cells over a set of points, to find every point within a cutoff of a
-// given one by visiting only the cells around it (the bonds' creation, doc/architecture.rst
-// "Bond store"). It holds two int arrays (a head per cell, a successor per point) for as
+// given one by visiting only the cells around it (the bonds' creation, doc/decisions.rst
+// "Bond creation"). It holds two int arrays (a head per cell, a successor per point) for as
 // long as it lives, not a list of every point's neighbours: the bonds of a million particles
 // are made without the 0.5 kB per particle a full neighbour list at 2h would take.
 #ifndef GPD_CORE_CELL_GRID_H
