@@ -148,7 +148,7 @@ void FixGPDBonds::build_index()
         }
         continue;
       }
-      index[(size_t) i * maxbond + k] = domain->closest_image(i, j);
+      index[(size_t) i * maxbond + k] = gpd::encode_partner(domain->closest_image(i, j), intact(i, k));
     }
   }
   report_missing_partner(missing, miss_i, miss_j, false);
@@ -465,11 +465,20 @@ void FixGPDBonds::break_bond(int i, int k, gpd::BreakReason why, bool deferred)
     deferred_uncommitted += 1.0;
   } else {
     bits[i][k] = (gpd::BondBits) ((bits[i][k] & ~gpd::bond_bits::kIntact) | gpd::break_bits(why));
+    deactivate_slot(i, k);
   }
   // clients recompute what depends on the bond (D_i now; the pair's correction, from the
   // same intact bonds until the deferred break is applied)
   state[i] |= change_mask();
   if (atom->tag[i] < partner[i][k]) uncommitted[(int) why] += 1.0;
+}
+
+// the partner index of a bond that is no longer intact gets the sign of an inactive one
+// (core/bond_table.h, encode_partner), so the bond loops skip it from now on
+void FixGPDBonds::deactivate_slot(int i, int k)
+{
+  const size_t s = (size_t) i * maxbond + k;
+  if (s < index.size()) index[s] = gpd::encode_partner(gpd::decode_partner(index[s]), false);
 }
 
 void FixGPDBonds::deferred_break_atoms(std::vector<int> &atoms) const
@@ -499,6 +508,7 @@ void FixGPDBonds::apply_deferred_breaks()
     for (int k = 0; k < npartner[i]; k++)
       if (bits[i][k] & gpd::bond_bits::kPending) {
         bits[i][k] = (gpd::BondBits) (bits[i][k] & ~mask);
+        deactivate_slot(i, k);
         state[i] |= changed;
       }
   };

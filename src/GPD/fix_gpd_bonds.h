@@ -86,7 +86,8 @@ class FixGPDBonds : public Fix {
   int topology_stamp() const { return stamp; }    // changes when partner indices may have changed
   int bonds_of(int i) const { return npartner[i]; }
   tagint partner_tag(int i, int k) const { return partner[i][k]; }
-  int partner_index(int i, int k) const { return index[(size_t) i * maxbond + k]; }
+  const int *partner_indices() const { return index.data(); }    // per slot, gpd::encode_partner()
+  int partner_index(int i, int k) const { return gpd::decode_partner(index[(size_t) i * maxbond + k]); }    // -1: not known
   // X_ij of bond k of local atom i (3 values, z = 0 in 2D) from the reference positions: false
   // if its partner is not known here
   bool reference_vector(int i, int k, double *X) const;
@@ -179,7 +180,7 @@ class FixGPDBonds : public Fix {
   gpd::BondBits **bits;    // gpd::bond_bits, one byte per slot
   int *state;      // flags
   double **x0;     // reference position (unwrapped, at bond creation), local + ghost
-  std::vector<int> index;    // partner local index per slot of local atoms, -1 if not known
+  std::vector<int> index;    // partner local index per slot of local atoms, gpd::encode_partner()
   std::vector<Column> columns;
   std::vector<Flag> flags;
 
@@ -188,6 +189,7 @@ class FixGPDBonds : public Fix {
   void check_new_atoms();
   void report_missing_partner(bool missing, tagint atom_id, tagint partner_id, bool at_setup);
   void build_index();
+  void deactivate_slot(int i, int k);
   void resize_slots(int newmax);
   void ensure_bond_rows(int n);
   void allocate_column(Column &c, int nrows);

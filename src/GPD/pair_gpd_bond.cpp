@@ -540,7 +540,6 @@ void PairGPDBond::resize_rows(int nlocal, int D)
 {
   const size_t n = (size_t) nlocal * bonds->slots();
   row_count.resize(nlocal);
-  row_partner.resize(n);
   row_w.resize(n);
   row_k.resize(n);
   row_constants.resize((size_t) nlocal * (D == 2 ? gpd::kRowConstants<2> : gpd::kRowConstants<3>));
@@ -560,7 +559,6 @@ gpd::ActiveBondRows PairGPDBond::writable_rows()
   gpd::ActiveBondRows r;
   r.slots = bonds ? bonds->slots() : 0;
   r.count = row_count.data();
-  r.partner = row_partner.data();
   r.w = row_w.data();
   r.k = row_k.data();
   r.constants = row_constants.data();
@@ -574,7 +572,7 @@ gpd::ActiveBonds PairGPDBond::rows() const
   gpd::ActiveBonds a;
   a.slots = r.slots;
   a.count = r.count;
-  a.partner = r.partner;
+  a.partner = bonds ? bonds->partner_indices() : nullptr;    // the store's slots, < 0: not active
   a.w = r.w;
   a.k = r.k;
   a.constants = r.constants;
@@ -582,8 +580,8 @@ gpd::ActiveBonds PairGPDBond::rows() const
   return a;
 }
 
-// Particle i's row of active bonds with w_ij (g_ij = w_ij X_ij, eq. 3) and k_ij (eq. 14) and
-// its row constants.
+// Particle i's row over its bond slots with w_ij (g_ij = w_ij X_ij, eq. 3) and k_ij (eq. 14)
+// of the active bonds and its row constants.
 template <int D> void PairGPDBond::build_row(const gpd::BondTable &t, int i)
 {
   const int *type = atom->type;
@@ -713,7 +711,7 @@ template <int D> void PairGPDBond::energy_before_breaks()
   in_release.assign(nlocal, 0);
   for (int i = 0; i < nlocal; i++) {
     bool changes = losing[i];
-    for (int m = 0; m < a.count[i] && !changes; m++) changes = losing[a.partner[a.row(i) + m]];
+    for (int m = 0; m < a.count[i] && !changes; m++) changes = gpd::row_active(a, i, m) && losing[a.partner[a.row(i) + m]];
     if (!changes) continue;
     double e = 0.0;
     if (!fragment[i]) {    // as pass 2 of compute_dim() evaluates it
@@ -942,6 +940,7 @@ template <int D> void PairGPDBond::compute_dim()
       const size_t r = a.row(i);
       for (int m = 0; m < a.count[i]; m++) {
         const int j = a.partner[r + m];
+        if (j < 0) continue;    // not an active bond
         Vec gij;
         gpd::row_gradient<D>(a, i, m, gij.data());
         const Vec vij = Eigen::Map<const Vec>(v[j]) - Eigen::Map<const Vec>(v[i]);
@@ -1017,6 +1016,7 @@ template <int D> void PairGPDBond::tally_virial()
     const double Vi = solid->thickness_factor() * measure[i];
     double *vv = &particle_virial[(size_t) 6 * i];
     for (int m = 0; m < a.count[i]; m++) {
+      if (!gpd::row_active(a, i, m)) continue;
       double xij[D], fij[D];
       gpd::bond_force<D>(a, x, fcolumns.data(), acolumns.data(), no_hourglass, i, m, Vi, xij, fij);
       if (viscous) {
@@ -1255,7 +1255,7 @@ void PairGPDBond::read_restart(FILE *fp)
 double PairGPDBond::memory_usage()
 {
   double bytes = (double) nmax * ((1 + gpd::kReferenceStride) * sizeof(double) + 4 * sizeof(int));
-  bytes += (double) (row_count.capacity() + row_partner.capacity()) * sizeof(int);
+  bytes += (double) row_count.capacity() * sizeof(int);
   bytes += (double) (row_w.capacity() + row_k.capacity() + row_constants.capacity()) * sizeof(double);
   bytes += (double) (particle_energy.capacity() + particle_virial.capacity() + energy_before.capacity()) * sizeof(double);
   bytes += (double) (break_atoms.capacity() + release_set.capacity()) * sizeof(int) + (double) in_release.capacity();

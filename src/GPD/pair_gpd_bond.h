@@ -123,7 +123,7 @@ class PairGPDBond : public Pair {
   // rows of active bonds of the local atoms (core/bond_loops.h), rebuilt when partners'
   // local indices may have changed, and per particle when its bonds change
   int cache_stamp, cache_nlocal;
-  std::vector<int> row_count, row_partner;
+  std::vector<int> row_count;           // bond slots in use per local atom (the rows are the store's slots)
   std::vector<double> row_w;            // w_ij: g_ij = V_j gradW(X_ij) = w_ij X_ij
   std::vector<double> row_k;            // hourglass stiffness k_ij
   std::vector<double> row_constants;    // s_i = sum_j g_ij (gpd::kRowConstants per particle)

@@ -47,8 +47,9 @@ template <int D> struct BondCloud {
       for (int k = 0; k < count[i]; ++k) {
         const int j = nb[i][k];
         const size_t s = (size_t) i * slots + k;
-        partner[s] = j;
-        bits[s] = (broken && broken(i, j)) ? gpd::bond_bits::kBrokenTension : gpd::bond_bits::kIntact;
+        const bool is_broken = broken && broken(i, j);
+        partner[s] = gpd::encode_partner(j, !is_broken);    // as the bond store keeps it
+        bits[s] = is_broken ? gpd::bond_bits::kBrokenTension : gpd::bond_bits::kIntact;
         for (int d = 0; d < D; ++d) ref[3 * s + d] = X[j][d] - X[i][d];
         length[s] = gpd::reference_length(&ref[3 * s]);
         gpd::kernel_gradient_weighted<D>(W, V[j], &ref[3 * s], gpd::reference_length(&ref[3 * s]), &g[D * s]);

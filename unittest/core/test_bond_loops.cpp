@@ -24,7 +24,7 @@ template <int D> struct Scene {
   std::vector<double> F9, A9;                 // row-major blocks in rows of 9
   std::vector<double> Fc, Ac;                 // padded columns
   std::vector<int> fragment;
-  std::vector<int> count, partner;
+  std::vector<int> count;
   std::vector<double> w, k, constants, x0;
   gpd::ActiveBonds rows;
 
@@ -80,20 +80,19 @@ template <int D> struct Scene {
     }
     const size_t entries = (size_t) np * t.slots;
     count.assign(np, 0);
-    partner.assign(entries, -1);
     w.assign(entries, 0.0);
     k.assign(entries, 0.0);
     constants.assign((size_t) np * gpd::kRowConstants<D>, 0.0);
     x0.assign((size_t) gpd::kReferenceStride * np, 0.0);    // the loops' layout: x, y, z, 0
     for (int i = 0; i < np; i++)
       for (int d = 0; d < 3; d++) x0[gpd::kReferenceStride * i + d] = cloud->x0[3 * i + d];
-    gpd::ActiveBondRows out{t.slots, count.data(), partner.data(), w.data(), k.data(), constants.data(), x0.data()};
+    gpd::ActiveBondRows out{t.slots, count.data(), w.data(), k.data(), constants.data(), x0.data()};
     for (int i = 0; i < np; i++)
       gpd::build_row<D>(t, i, out, [&](int q, int j, double &wi, double &kw) {
         wi = gpd::kernel_gradient_weight(W, V[j], t.ref_length(i, q));
         kw = k_slot[t.slot(i, q)];
       });
-    rows = gpd::ActiveBonds{t.slots, count.data(), partner.data(), w.data(), k.data(), constants.data(), x0.data()};
+    rows = gpd::ActiveBonds{t.slots, count.data(), t.partner, w.data(), k.data(), constants.data(), x0.data()};
   }
   int size() const { return (int) pts.size(); }
 };
@@ -140,7 +139,8 @@ template <int D> void compare_with_reference(bool wide)
         t, s.cloud->g.data(), s.x.data(), s.A9.data(), 9, i, Vi, [](int, const Vec<D> &, const Vec<D> &, Vec<D> &) {},
         none);
     EXPECT_LT((Eigen::Map<Vec<D>>(f) - fref).norm() / std::max(1.0, fref.norm()), 1e-12) << i;
-    for (int m = 0; m < s.rows.count[i]; m++) active_to_fragment += s.fragment[s.rows.partner[s.rows.row(i) + m]];
+    for (int m = 0; m < s.rows.count[i]; m++)
+      if (gpd::row_active(s.rows, i, m)) active_to_fragment += s.fragment[s.rows.partner[s.rows.row(i) + m]];
   }
   EXPECT_GT(active_to_fragment, 0);    // the fragment branch was exercised
 }
@@ -174,6 +174,7 @@ template <int D> void virial_in_passes(bool wide)
     for (int c = 0; c < D * D; c++) W[c] = Whg[c] + Ws[c];
     Mat<D> ref = Mat<D>::Zero();
     for (int m = 0; m < s.rows.count[i]; m++) {
+      if (!gpd::row_active(s.rows, i, m)) continue;
       double xij[D], fij[D];
       gpd::bond_force<D>(s.rows, s.x.data(), s.Fc.data(), s.Ac.data(), s.fragment.data(), i, m, Vi, xij, fij);
       ref += Eigen::Map<Vec<D>>(xij) * Eigen::Map<Vec<D>>(fij).transpose();

@@ -45,10 +45,14 @@ constexpr int kReferenceStride = 4;
 // Row constants of a particle: s_i = sum_j g_ij (D values; the surface vector is L_i s_i).
 template <int D> constexpr int kRowConstants = D;
 
+// The rows are the bond store's slots: entry m of particle i is its bond slot m, whose partner
+// index (the store's, bond_table.h encode_partner) is negative when the bond is not active;
+// the loops skip those entries (w_ij and k_ij are zero there). In slot order, as the store
+// keeps the bonds, so the sums have the order of the reference passes.
 struct ActiveBonds {
   int slots = 0;                   // row length (the bond store's slots per particle)
-  const int *count = nullptr;      // active bonds of particle i
-  const int *partner = nullptr;    // per row entry: local or ghost index of the partner
+  const int *count = nullptr;      // bond slots in use of particle i (active or not)
+  const int *partner = nullptr;    // per row entry: local or ghost index of the partner, < 0: skip
   const double *w = nullptr;       // per row entry: w_ij, g_ij = V_j grad W(X_ij) = w_ij X_ij
   const double *k = nullptr;       // per row entry: hourglass stiffness k_ij
   const double *constants = nullptr;    // per particle: kRowConstants<D> values
@@ -58,11 +62,11 @@ struct ActiveBonds {
   std::size_t row(int i) const { return (std::size_t) i * slots; }
 };
 
-// Writable view of the same arrays, for building rows (x0 as in ActiveBonds).
+// Writable view of the same arrays, for building rows (x0 as in ActiveBonds; the partner
+// indices are the bond table's).
 struct ActiveBondRows {
   int slots = 0;
   int *count = nullptr;
-  int *partner = nullptr;
   double *w = nullptr;
   double *k = nullptr;
   double *constants = nullptr;
@@ -76,20 +80,20 @@ template <int D> inline void reference_difference(const double *x0, int i, int j
   for (int p = 0; p < D; p++) X[p] = x0j[p] - x0i[p];
 }
 
-// Fill particle i's row from the bond table (its active bonds in slot order) and compute its
-// row constants; weights(k, j, w, kw) gives w_ij and k_ij of bond slot k.
+// Fill particle i's row from the bond table (w_ij and k_ij of its active bonds, zero for the
+// others) and compute its row constants; weights(k, j, w, kw) gives w_ij and k_ij of bond
+// slot k.
 template <int D, class Weights>
 inline void build_row(const BondTable &t, int i, const ActiveBondRows &r, Weights weights)
 {
   const std::size_t base = (std::size_t) i * r.slots;
   double *s = r.constants + (std::size_t) kRowConstants<D> * i;
   for (int q = 0; q < kRowConstants<D>; q++) s[q] = 0.0;
-  int n = 0;
   for (int kk = 0; kk < t.bonds(i); kk++) {
+    const std::size_t to = base + kk;
+    r.w[to] = r.k[to] = 0.0;
     if (!t.active(i, kk)) continue;
-    const std::size_t to = base + n;
     const int j = t.partner_of(i, kk);
-    r.partner[to] = j;
     double w = 0.0, kw = 0.0;
     weights(kk, j, w, kw);
     double X[D];
@@ -97,9 +101,14 @@ inline void build_row(const BondTable &t, int i, const ActiveBondRows &r, Weight
     for (int a = 0; a < D; a++) s[a] += w * X[a];
     r.w[to] = w;
     r.k[to] = kw;
-    n++;
   }
-  r.count[i] = n;
+  r.count[i] = t.bonds(i);
+}
+
+// row entry m of particle i is an active bond
+inline bool row_active(const ActiveBonds &a, int i, int m)
+{
+  return a.partner[a.row(i) + m] >= 0;
 }
 
 // A D x D row-major block as padded columns (column c at c * kColumnLanes).
@@ -120,7 +129,7 @@ template <int D> inline Mat<D> from_columns(const double *columns)
   return m;
 }
 
-// X_ij of row entry m of particle i (D values): x0_j - x0_i
+// X_ij of row entry m of particle i (D values): x0_j - x0_i (an active entry)
 template <int D> inline void row_reference_vector(const ActiveBonds &a, int i, int m, double *X)
 {
   reference_difference<D>(a.x0, i, a.partner[a.row(i) + m], X);
@@ -140,6 +149,7 @@ template <int D> inline void row_shape_matrix(const ActiveBonds &a, int i, doubl
   double acc[D * D] = {};
   const std::size_t r = a.row(i);
   for (int m = 0; m < a.count[i]; m++) {
+    if (!row_active(a, i, m)) continue;
     double X[D];
     row_reference_vector<D>(a, i, m, X);
     for (int p = 0; p < D; p++) {
@@ -266,8 +276,10 @@ template <int D, class P> GPD_ALWAYS_INLINE void deformation_sum_with(const Acti
   const double *w = a.w + r;
   const P x0iv = pack_column<P>(a.x0 + kReferenceStride * (std::size_t) i);
   for (int m = 0; m < n; m++) {
-    const double *xj = x + 3 * (std::size_t) jj[m];
-    const P gm = w[m] * (pack_column<P>(a.x0 + kReferenceStride * (std::size_t) jj[m]) - x0iv);    // g_ij
+    const int j = jj[m];
+    if (j < 0) continue;    // not an active bond
+    const double *xj = x + 3 * (std::size_t) j;
+    const P gm = w[m] * (pack_column<P>(a.x0 + kReferenceStride * (std::size_t) j) - x0iv);    // g_ij
     for (int p = 0; p < D; p++) acc[p] += (xj[p] - xi[p]) * gm;
   }
   for (int p = 0; p < D; p++)
@@ -300,7 +312,7 @@ GPD_ALWAYS_INLINE double hourglass_pass_with(const ActiveBonds &a, const double 
   const double *k = a.k + r;
   for (int m = 0; m < n; m++) {
     const int j = jj[m];
-    if (fragment[j]) continue;    // no hourglass term across a free fragment
+    if (j < 0 || fragment[j]) continue;    // not active; no hourglass term across a free fragment
     const double kw = k[m];
     const P Xm = pack_column<P>(a.x0 + kReferenceStride * (std::size_t) j) - x0iv;    // X_ij
     const double *Fj = Fc + (std::size_t) B * j;
@@ -349,15 +361,17 @@ GPD_ALWAYS_INLINE void stress_force_with(const ActiveBonds &a, const double *Ac,
   const double *wr = a.w + r;
   const double *x0i = a.x0 + kReferenceStride * (std::size_t) i;
   for (int m = 0; m < n; m++) {
-    const double *Aj = Ac + (std::size_t) B * jj[m];
-    const double *x0j = a.x0 + kReferenceStride * (std::size_t) jj[m];
+    const int j = jj[m];
+    if (j < 0) continue;    // not an active bond
+    const double *Aj = Ac + (std::size_t) B * j;
+    const double *x0j = a.x0 + kReferenceStride * (std::size_t) j;
     double gm[D];    // g_ij
     for (int c = 0; c < D; c++) gm[c] = wr[m] * (x0j[c] - x0i[c]);
     P fij = gm[0] * (Ai[0] + pack_column<P>(Aj));
     for (int c = 1; c < D; c++) fij += gm[c] * (Ai[c] + pack_column<P>(Aj + L * c));
     acc += fij;
     if constexpr (Virial) {
-      const double *xi = x + 3 * (std::size_t) i, *xj = x + 3 * (std::size_t) jj[m];
+      const double *xi = x + 3 * (std::size_t) i, *xj = x + 3 * (std::size_t) j;
       for (int c = 0; c < D; c++) w[c] += (xj[c] - xi[c]) * fij;    // row c of x (x) f
     }
   }
@@ -401,7 +415,7 @@ template <int D> inline void deformation_sum(const ActiveBonds &a, const double 
 
 // The force of one bond on i, stress part and hourglass part (for the virial, eqs. 11-12):
 // f_ij = V_i (A_i + A_j) g_ij + k e_ij, the hourglass part only between two particles that
-// are not fragments. Fc, Ac as padded columns.
+// are not fragments. Fc, Ac as padded columns. Entry m must be active (row_active).
 template <int D>
 inline void bond_force(const ActiveBonds &a, const double *x, const double *Fc, const double *Ac, const int *fragment,
                        int i, int m, double Vi, double *xij, double *fij)

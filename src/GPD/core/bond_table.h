@@ -36,6 +36,19 @@ inline int break_bits(BreakReason why)
                                      : bond_bits::kFlaw;
 }
 
+// The partner index of a bond slot as the bond store keeps it: the local or ghost index j of
+// the partner's image for an active bond (intact, partner known), -2 - j for a bond that is
+// not intact and whose partner is known, -1 when the partner is not known. The bond loops
+// read the slots with the sign as the test of activity (no bits, no row of their own).
+inline int encode_partner(int j, bool active)
+{
+  return j < 0 ? -1 : active ? j : -2 - j;
+}
+inline int decode_partner(int p)
+{
+  return p >= -1 ? p : -2 - p;
+}
+
 // Length of a reference bond vector (3 components, z = 0 in 2D).
 inline double reference_length(const double *X)
 {
@@ -46,7 +59,7 @@ struct BondTable {
   int slots = 0;                   // bond slots per particle (the same for all)
   int dim = 3;                     // X_ij has dim components, z = 0 in 2D
   const int *count = nullptr;      // number of bonds of particle i
-  const int *partner = nullptr;    // per slot: index of the partner image (local or ghost), -1 if unknown
+  const int *partner = nullptr;    // per slot: encode_partner() of the partner image's index (local or ghost)
   const double *length = nullptr;  // per slot: |X_ij|, the reference length
   const double *x0 = nullptr;      // per particle (local and ghost): reference position, 3 values, unwrapped
   double period[3] = {0.0, 0.0, 0.0};    // box length of each periodic direction at bond creation, 0: not periodic
@@ -54,7 +67,7 @@ struct BondTable {
 
   std::size_t slot(int i, int k) const { return (std::size_t) i * slots + k; }
   int bonds(int i) const { return count[i]; }
-  int partner_of(int i, int k) const { return partner[slot(i, k)]; }
+  int partner_of(int i, int k) const { return decode_partner(partner[slot(i, k)]); }    // -1 if unknown
   int bits_of(int i, int k) const { return bits[slot(i, k)]; }
   bool intact(int i, int k) const { return bits[slot(i, k)] & bond_bits::kIntact; }
   bool flaw(int i, int k) const { return bits[slot(i, k)] & bond_bits::kFlaw; }
@@ -74,7 +87,7 @@ struct BondTable {
   template <int D> Vec<D> X_vec(int i, int k) const { return X(i, k).template head<D>(); }
   double ref_length(int i, int k) const { return length[slot(i, k)]; }
   // an intact bond whose partner is known: it enters the sums of the solid
-  bool active(int i, int k) const { return intact(i, k) && partner_of(i, k) >= 0; }
+  bool active(int i, int k) const { return partner[slot(i, k)] >= 0; }
 };
 
 }    // namespace gpd

@@ -165,8 +165,9 @@ inline HourglassSums<D> hourglass_sums(const BondTable &t, const double *k_hg, c
   HourglassSums<D> h;
   for (int k = 0; k < t.bonds(i); k++) {
     const std::size_t s = t.slot(i, k);
+    if (!t.active(i, k) || k_hg[s] == 0.0) continue;
     const int j = t.partner[s];
-    if (j < 0 || !t.intact(i, k) || k_hg[s] == 0.0 || fragment[j]) continue;
+    if (fragment[j]) continue;
     const Vec<D> X = t.X_vec<D>(i, k);
     const Vec<D> xij = bond_vector<D>(x, i, j);
     const Vec<D> e = hourglass_error<D>(xij, X, Fi, load_block<D>(F + (std::size_t) stride * j));
