@@ -176,7 +176,7 @@ class FixGPDBonds : public Fix {
   int maxbond;    // slots per atom, the same on every rank
   int *npartner;
   tagint **partner;
-  double **len;     // |X_ij| per slot, single precision (X_ij itself comes from the reference positions x0)
+  double **len;    // |X_ij| per slot (X_ij itself comes from the reference positions x0)
   gpd::BondBits **bits;    // gpd::bond_bits, one byte per slot
   int *state;      // flags
   double **x0;     // reference position (unwrapped, at bond creation), local + ghost

@@ -539,7 +539,6 @@ int PairGPDBond::threads() const
 void PairGPDBond::resize_rows(int nlocal, int D)
 {
   const size_t n = (size_t) nlocal * bonds->slots();
-  row_count.resize(nlocal);
   row_w.resize(n);
   row_k.resize(n);
   row_constants.resize((size_t) nlocal * (D == 2 ? gpd::kRowConstants<2> : gpd::kRowConstants<3>));
@@ -558,7 +557,6 @@ gpd::ActiveBondRows PairGPDBond::writable_rows()
 {
   gpd::ActiveBondRows r;
   r.slots = bonds ? bonds->slots() : 0;
-  r.count = row_count.data();
   r.w = row_w.data();
   r.k = row_k.data();
   r.constants = row_constants.data();
@@ -571,7 +569,7 @@ gpd::ActiveBonds PairGPDBond::rows() const
   gpd::ActiveBondRows r = const_cast<PairGPDBond *>(this)->writable_rows();
   gpd::ActiveBonds a;
   a.slots = r.slots;
-  a.count = r.count;
+  a.count = bonds ? bonds->table().count : nullptr;           // the store's slots in use
   a.partner = bonds ? bonds->partner_indices() : nullptr;    // the store's slots, < 0: not active
   a.w = r.w;
   a.k = r.k;
@@ -717,7 +715,7 @@ template <int D> void PairGPDBond::energy_before_breaks()
     if (!fragment[i]) {    // as pass 2 of compute_dim() evaluates it
       Mat P;
       double w = 0.0;
-      solid->piola<D>(gpd::from_columns<D>(&fcolumns[(size_t) gpd::kColumnBlock<D> * i]), type[i], stiffness[i], P, w);
+      solid->piola<D>(load_deformation<D>(i), type[i], stiffness[i], P, w);
       e = solid->thickness_factor() * measure[i] * w;
       if (hourglass && !thin[i]) {
         double Q[D * D], fh[D];
@@ -758,6 +756,12 @@ template <int D> void PairGPDBond::store_deformation(int i, const gpd::Mat<D> &F
   double block[D * D];
   gpd::store_block<D>(F, block);
   gpd::to_columns<D>(block, &fcolumns[(size_t) gpd::kColumnBlock<D> * i]);
+}
+
+// F_i as the last pass 1 left it (local and ghost atoms)
+template <int D> gpd::Mat<D> PairGPDBond::load_deformation(int i) const
+{
+  return gpd::from_columns<D>(&fcolumns[(size_t) gpd::kColumnBlock<D> * i]);
 }
 
 // the padded columns of F of every local and ghost atom, before pass 1 fills the local ones
@@ -848,13 +852,13 @@ template <int D> void PairGPDBond::compute_dim()
 #endif
   for (int i = 0; i < nlocal; i++) {
     // a particle that keeps its bonds has F from before the breaks, from the same bonds
-    const Mat F = releasing && !losing[i] ? gpd::from_columns<D>(&fcolumns[(size_t) B * i]) : deformation_of<D>(a, i);
+    const Mat F = releasing && !losing[i] ? load_deformation<D>(i) : deformation_of<D>(a, i);
     if (fragment[i]) continue;
     const double J = F.determinant();
     if (!F.allFinite() || !(J < HUGE_VAL) || (!(J > 0.0) && stiffness[i] == 1.0)) first_bad = std::min(first_bad, i);
   }
   if (first_bad < nlocal) {
-    const Mat F = gpd::from_columns<D>(&fcolumns[(size_t) B * first_bad]);
+    const Mat F = load_deformation<D>(first_bad);
     const double J = F.determinant();
     inverted_particle(first_bad, J, F.allFinite() && J < HUGE_VAL);
   }
@@ -887,7 +891,7 @@ template <int D> void PairGPDBond::compute_dim()
         for (int c = 0; c < 6; c++) cauchy[6 * (size_t) i + c] = 0.0;
       continue;
     }
-    const Mat Fi = gpd::from_columns<D>(&fcolumns[(size_t) B * i]);
+    const Mat Fi = load_deformation<D>(i);
     Mat P;
     double w = 0.0;
     if (cauchy) {
@@ -1255,7 +1259,6 @@ void PairGPDBond::read_restart(FILE *fp)
 double PairGPDBond::memory_usage()
 {
   double bytes = (double) nmax * ((1 + gpd::kReferenceStride) * sizeof(double) + 4 * sizeof(int));
-  bytes += (double) row_count.capacity() * sizeof(int);
   bytes += (double) (row_w.capacity() + row_k.capacity() + row_constants.capacity()) * sizeof(double);
   bytes += (double) (particle_energy.capacity() + particle_virial.capacity() + energy_before.capacity()) * sizeof(double);
   bytes += (double) (break_atoms.capacity() + release_set.capacity()) * sizeof(int) + (double) in_release.capacity();

@@ -120,10 +120,9 @@ class PairGPDBond : public Pair {
   bool sending_frame = false;    // the forward communication sends x0frame, shifted as x
   GPDCommFields comm_fields;
 
-  // rows of active bonds of the local atoms (core/bond_loops.h), rebuilt when partners'
+  // rows of w_ij and k_ij over the bond slots of the local atoms (core/bond_loops.h), rebuilt when
   // local indices may have changed, and per particle when its bonds change
   int cache_stamp, cache_nlocal;
-  std::vector<int> row_count;           // bond slots in use per local atom (the rows are the store's slots)
   std::vector<double> row_w;            // w_ij: g_ij = V_j gradW(X_ij) = w_ij X_ij
   std::vector<double> row_k;            // hourglass stiffness k_ij
   std::vector<double> row_constants;    // s_i = sum_j g_ij (gpd::kRowConstants per particle)
@@ -151,6 +150,7 @@ class PairGPDBond : public Pair {
   template <int D> void send_deformation(bool with_losing);
   template <int D> void size_deformation();
   template <int D> void store_deformation(int i, const gpd::Mat<D> &F);
+  template <int D> gpd::Mat<D> load_deformation(int i) const;
   template <int D> void tally_virial();
   template <int D> static void add_virial(const double *W, double *vv);
   void sum_virial();

@@ -24,7 +24,6 @@ template <int D> struct Scene {
   std::vector<double> F9, A9;                 // row-major blocks in rows of 9
   std::vector<double> Fc, Ac;                 // padded columns
   std::vector<int> fragment;
-  std::vector<int> count;
   std::vector<double> w, k, constants, x0;
   gpd::ActiveBonds rows;
 
@@ -79,20 +78,19 @@ template <int D> struct Scene {
       gpd::to_columns<D>(&A9[9 * i], &Ac[B * i]);
     }
     const size_t entries = (size_t) np * t.slots;
-    count.assign(np, 0);
     w.assign(entries, 0.0);
     k.assign(entries, 0.0);
     constants.assign((size_t) np * gpd::kRowConstants<D>, 0.0);
     x0.assign((size_t) gpd::kReferenceStride * np, 0.0);    // the loops' layout: x, y, z, 0
     for (int i = 0; i < np; i++)
       for (int d = 0; d < 3; d++) x0[gpd::kReferenceStride * i + d] = cloud->x0[3 * i + d];
-    gpd::ActiveBondRows out{t.slots, count.data(), w.data(), k.data(), constants.data(), x0.data()};
+    gpd::ActiveBondRows out{t.slots, w.data(), k.data(), constants.data(), x0.data()};
     for (int i = 0; i < np; i++)
       gpd::build_row<D>(t, i, out, [&](int q, int j, double &wi, double &kw) {
         wi = gpd::kernel_gradient_weight(W, V[j], t.ref_length(i, q));
         kw = k_slot[t.slot(i, q)];
       });
-    rows = gpd::ActiveBonds{t.slots, count.data(), t.partner, w.data(), k.data(), constants.data(), x0.data()};
+    rows = gpd::ActiveBonds{t.slots, t.count, t.partner, w.data(), k.data(), constants.data(), x0.data()};
   }
   int size() const { return (int) pts.size(); }
 };

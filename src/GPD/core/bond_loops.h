@@ -51,7 +51,7 @@ template <int D> constexpr int kRowConstants = D;
 // keeps the bonds, so the sums have the order of the reference passes.
 struct ActiveBonds {
   int slots = 0;                   // row length (the bond store's slots per particle)
-  const int *count = nullptr;      // bond slots in use of particle i (active or not)
+  const int *count = nullptr;      // bond slots in use of particle i (the bond table's count)
   const int *partner = nullptr;    // per row entry: local or ghost index of the partner, < 0: skip
   const double *w = nullptr;       // per row entry: w_ij, g_ij = V_j grad W(X_ij) = w_ij X_ij
   const double *k = nullptr;       // per row entry: hourglass stiffness k_ij
@@ -62,11 +62,10 @@ struct ActiveBonds {
   std::size_t row(int i) const { return (std::size_t) i * slots; }
 };
 
-// Writable view of the same arrays, for building rows (x0 as in ActiveBonds; the partner
-// indices are the bond table's).
+// Writable view of the same arrays, for building rows (x0 as in ActiveBonds; the slot counts
+// and partner indices are the bond table's).
 struct ActiveBondRows {
   int slots = 0;
-  int *count = nullptr;
   double *w = nullptr;
   double *k = nullptr;
   double *constants = nullptr;
@@ -102,7 +101,6 @@ inline void build_row(const BondTable &t, int i, const ActiveBondRows &r, Weight
     r.w[to] = w;
     r.k[to] = kw;
   }
-  r.count[i] = t.bonds(i);
 }
 
 // row entry m of particle i is an active bond
