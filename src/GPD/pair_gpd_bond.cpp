@@ -573,12 +573,13 @@ gpd::ActiveBonds PairGPDBond::rows() const
   a.partner = bonds ? bonds->partner_indices() : nullptr;    // the store's slots, < 0: not active
   a.w = r.w;
   a.k = r.k;
+  a.k_scale = solid ? solid->thickness_factor() : 1.0;    // the rows keep k_ij / t
   a.constants = r.constants;
   a.x0 = r.x0;
   return a;
 }
 
-// Particle i's row over its bond slots with w_ij (g_ij = w_ij X_ij, eq. 3) and k_ij (eq. 14)
+// Particle i's row over its bond slots with w_ij (g_ij = w_ij X_ij, eq. 3) and k_ij / t (eq. 14)
 // of the active bonds and its row constants.
 template <int D> void PairGPDBond::build_row(const gpd::BondTable &t, int i)
 {
@@ -586,7 +587,7 @@ template <int D> void PairGPDBond::build_row(const gpd::BondTable &t, int i)
   gpd::build_row<D>(t, i, writable_rows(), [&](int k, int j, double &w, double &kw) {
     const double r0 = t.ref_length(i, k);
     w = gpd::kernel_gradient_weight(solid->kernel(), measure[j], r0);
-    kw = solid->hourglass_stiffness(type[i], type[j], measure[i], measure[j], r0);
+    kw = solid->hourglass_stiffness_per_thickness(type[i], type[j], measure[i], measure[j], r0);
   });
 }
 
@@ -1259,7 +1260,8 @@ void PairGPDBond::read_restart(FILE *fp)
 double PairGPDBond::memory_usage()
 {
   double bytes = (double) nmax * ((1 + gpd::kReferenceStride) * sizeof(double) + 4 * sizeof(int));
-  bytes += (double) (row_w.capacity() + row_k.capacity() + row_constants.capacity()) * sizeof(double);
+  bytes += (double) (row_w.capacity() + row_constants.capacity()) * sizeof(double) +
+      (double) row_k.capacity() * sizeof(float);
   bytes += (double) (particle_energy.capacity() + particle_virial.capacity() + energy_before.capacity()) * sizeof(double);
   bytes += (double) (break_atoms.capacity() + release_set.capacity()) * sizeof(int) + (double) in_release.capacity();
   bytes += (double) (fcolumns.capacity() + acolumns.capacity() + cauchy_local.capacity()) * sizeof(double);

@@ -24,7 +24,8 @@ template <int D> struct Scene {
   std::vector<double> F9, A9;                 // row-major blocks in rows of 9
   std::vector<double> Fc, Ac;                 // padded columns
   std::vector<int> fragment;
-  std::vector<double> w, k, constants, x0;
+  std::vector<double> w, constants, x0;
+  std::vector<float> k;                       // the rows keep k_ij in single precision
   gpd::ActiveBonds rows;
 
   explicit Scene(unsigned seed, double k_scale = 1.0)
@@ -50,7 +51,8 @@ template <int D> struct Scene {
     for (int i = 0; i < np; i++)
       for (int q = 0; q < t.bonds(i); q++) {
         const int j = t.partner_of(i, q);
-        k_slot[t.slot(i, q)] = k_scale * (1.0 + 0.01 * ((i + j) % 5));    // the same from both ends
+        // the same from both ends, and a float (the rows' precision), so the reference sees the same k
+        k_slot[t.slot(i, q)] = (double) (float) (k_scale * (1.0 + 0.01 * ((i + j) % 5)));
       }
     Mat<D> Aff = Mat<D>::Identity();
     Aff(0, 1) = 0.03;
@@ -79,7 +81,7 @@ template <int D> struct Scene {
     }
     const size_t entries = (size_t) np * t.slots;
     w.assign(entries, 0.0);
-    k.assign(entries, 0.0);
+    k.assign(entries, 0.0f);
     constants.assign((size_t) np * gpd::kRowConstants<D>, 0.0);
     x0.assign((size_t) gpd::kReferenceStride * np, 0.0);    // the loops' layout: x, y, z, 0
     for (int i = 0; i < np; i++)

@@ -52,9 +52,9 @@ TEST(SolidModel, MeasureVolumeBondedAndSymmetricBondTerms)
   EXPECT_TRUE(model.bonded(2, 2));
   EXPECT_FALSE(model.bonded(1, 3));         // NULL type never bonds
   EXPECT_DOUBLE_EQ(model.bond_cutoff(), 3e-3);
-  // hourglass stiffness and viscous force: the same from both ends
-  EXPECT_EQ(model.hourglass_stiffness(1, 2, 1e-6, 2e-6, 1e-3), model.hourglass_stiffness(2, 1, 2e-6, 1e-6, 1e-3));
-  EXPECT_EQ(model.hourglass_stiffness(1, 3, 1e-6, 2e-6, 1e-3), 0.0);
+  // hourglass stiffness (without the thickness, which the loops apply) and viscous force: the same from both ends
+  EXPECT_EQ(model.hourglass_stiffness_per_thickness(1, 2, 1e-6, 2e-6, 1e-3), model.hourglass_stiffness_per_thickness(2, 1, 2e-6, 1e-6, 1e-3));
+  EXPECT_EQ(model.hourglass_stiffness_per_thickness(1, 3, 1e-6, 2e-6, 1e-3), 0.0);
   const gpd::Vec<2> x(1e-3, 2e-4), v(-3.0, 1.0);
   const gpd::Vec<2> fij = model.viscous_force<2>(1, 2, 1e-6, 4e3, x, v);
   const gpd::Vec<2> fji = model.viscous_force<2>(2, 1, 1e-6, 4e3, gpd::Vec<2>(-x), gpd::Vec<2>(-v));

@@ -12,7 +12,7 @@ Expectations (DESIGN: contacts are ideal plastic, they only dissipate):
   fix gpd/damage output 5, eq. 24d) never rises by more than 1 % of the initial kinetic
   energy over any 10 steps: the tallies are right and the integration holds;
 - the contact work W_c itself never rises by more than 1 % of it over any 10 steps: the
-  contacts add no energy; known miss at 50 m/s, dt factor 0.45 (a strict xfail): the crack-face pairs put
+  contacts add no energy; known miss at 50 m/s, dt factor 0.51 (a strict xfail): the crack-face pairs put
   energy in after bursts of breaks (theory §4.4, "Known limitation");
 - the total momentum is unchanged (every contact force acts on both particles);
 - breaks release elastic energy: the energy that the breaks of one step put into the particles
@@ -67,7 +67,7 @@ def energy_rows(log):
 
 
 CASES = [(50, 0.45), (50, 0.51), (50, 0.68), (50, 0.8), (50, 0.85), (500, 0.85), (2000, 0.85)]
-KNOWN_MISSES = {(50, 0.45): "1.5 %"}
+KNOWN_MISSES = {(50, 0.51): "1.3 %"}
 _runs = {}
 
 

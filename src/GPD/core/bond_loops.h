@@ -54,11 +54,15 @@ struct ActiveBonds {
   const int *count = nullptr;      // bond slots in use of particle i (the bond table's count)
   const int *partner = nullptr;    // per row entry: local or ghost index of the partner, < 0: skip
   const double *w = nullptr;       // per row entry: w_ij, g_ij = V_j grad W(X_ij) = w_ij X_ij
-  const double *k = nullptr;       // per row entry: hourglass stiffness k_ij
+  const float *k = nullptr;        // per row entry: k_ij / k_scale, the hourglass stiffness
+                                   // without the 2D thickness, in single precision (decisions,
+                                   // "One copy of each per-particle field")
   const double *constants = nullptr;    // per particle: kRowConstants<D> values
   const double *x0 = nullptr;      // per particle (local and ghost): reference position in the
                                    // frame of x, kReferenceStride values (the last zero);
                                    // X_ij = x0_j - x0_i
+  double k_scale = 1.0;            // k_ij = k_scale k[entry]: the 2D thickness t (1 in 3D), in
+                                   // double precision so the forces stay proportional to t
   std::size_t row(int i) const { return (std::size_t) i * slots; }
 };
 
@@ -67,7 +71,7 @@ struct ActiveBonds {
 struct ActiveBondRows {
   int slots = 0;
   double *w = nullptr;
-  double *k = nullptr;
+  float *k = nullptr;
   double *constants = nullptr;
   const double *x0 = nullptr;
 };
@@ -90,7 +94,8 @@ inline void build_row(const BondTable &t, int i, const ActiveBondRows &r, Weight
   for (int q = 0; q < kRowConstants<D>; q++) s[q] = 0.0;
   for (int kk = 0; kk < t.bonds(i); kk++) {
     const std::size_t to = base + kk;
-    r.w[to] = r.k[to] = 0.0;
+    r.w[to] = 0.0;
+    r.k[to] = 0.0f;
     if (!t.active(i, kk)) continue;
     const int j = t.partner_of(i, kk);
     double w = 0.0, kw = 0.0;
@@ -99,7 +104,7 @@ inline void build_row(const BondTable &t, int i, const ActiveBondRows &r, Weight
     reference_difference<D>(r.x0, i, j, X);
     for (int a = 0; a < D; a++) s[a] += w * X[a];
     r.w[to] = w;
-    r.k[to] = kw;
+    r.k[to] = (float) kw;
   }
 }
 
@@ -307,11 +312,12 @@ GPD_ALWAYS_INLINE double hourglass_pass_with(const ActiveBonds &a, const double 
   const std::size_t r = a.row(i);
   const int n = a.count[i];
   const int *jj = a.partner + r;
-  const double *k = a.k + r;
+  const float *k = a.k + r;
+  const double k_scale = a.k_scale;
   for (int m = 0; m < n; m++) {
     const int j = jj[m];
     if (j < 0 || fragment[j]) continue;    // not active; no hourglass term across a free fragment
-    const double kw = k[m];
+    const double kw = k_scale * k[m];
     const P Xm = pack_column<P>(a.x0 + kReferenceStride * (std::size_t) j) - x0iv;    // X_ij
     const double *Fj = Fc + (std::size_t) B * j;
     P fx = Xm[0] * (Fi[0] + pack_column<P>(Fj));
@@ -435,7 +441,7 @@ inline void bond_force(const ActiveBonds &a, const double *x, const double *Fc, 
       fs += (Ai[L * c + p] + Aj[L * c + p]) * g[c];
       fx += (Fi[L * c + p] + Fj[L * c + p]) * X[c];
     }
-    fij[p] = Vi * fs + (hg ? a.k[s] * (xij[p] - 0.5 * fx) : 0.0);
+    fij[p] = Vi * fs + (hg ? a.k_scale * a.k[s] * (xij[p] - 0.5 * fx) : 0.0);
   }
 }
 

@@ -79,13 +79,14 @@ class SolidModel {
   // Volume V_i = t A_i (2D) or V_i (3D): weights the energy, the forces and the stress.
   double volume(double mass, int type) const { return thickness_factor() * measure(mass, type); }
 
-  // Hourglass stiffness of a bond (eq. 14) from the kernel measures of its ends.
-  double hourglass_stiffness(int ti, int tj, double measure_i, double measure_j, double r0) const
+  // Hourglass stiffness of a bond (eq. 14) from the kernel measures of its ends, without the
+  // 2D thickness t: k_ij = thickness_factor() * this. The pair's rows keep this part in single
+  // precision and multiply by t in the loops, so the forces of a 2D body stay proportional to t.
+  double hourglass_stiffness_per_thickness(int ti, int tj, double measure_i, double measure_j, double r0) const
   {
     const Material *mi = material_of_type(ti), *mj = material_of_type(tj);
     if (!mi || !mj) return 0.0;
-    return thickness_factor() *
-        gpd::hourglass_stiffness(s_.c_hourglass, mi->youngs, mj->youngs, measure_i, measure_j, kernel_.value(r0), r0);
+    return gpd::hourglass_stiffness(s_.c_hourglass, mi->youngs, mj->youngs, measure_i, measure_j, kernel_.value(r0), r0);
   }
 
   ElasticLaw law() const { return s_.law; }
