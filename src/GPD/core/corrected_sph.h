@@ -21,6 +21,13 @@ namespace gpd {
 // particle's intact bonds no longer span the space: it is a free fragment (theory §2.4).
 constexpr double kFragmentConditionLimit = 2.0e-1;
 
+// Fewest intact bonds that give a particle a deformation gradient of its own (theory §2.4):
+// D + 2. With D + 1 or fewer partners F_i is the deformation of one simplex of (damaged)
+// neighbours, with at most D redundant equations, and the break that leaves it so can put
+// the neighbourhood's non-affine motion into it as strain (a disc particle of test_impact.py
+// from 5e-3 J to 26 J at once when it went from 4 bonds to 3; decisions page).
+template <int D> constexpr int kMinimumSupportBonds = D + 2;
+
 // D x D block stored row-major at a (per-particle arrays of the pair: F, A, L).
 template <int D> inline Mat<D> load_block(const double *a)
 {
