@@ -663,8 +663,7 @@ template <int D> void PairGPDBond::update_corrections()
     const bool was_fragment = bonds->flag(i, fragment_mask);
     int intact = 0;
     for (int k = 0; k < a.count[i]; k++) intact += gpd::row_active(a, i, k);
-    const bool ok = material && !was_fragment && intact >= gpd::kMinimumSupportBonds<D> &&
-        gpd::correction_from_shape<D>(M, L);
+    const bool ok = material && !was_fragment && gpd::correction_from_support<D>(intact, M, L);
     stiffness[i] = gpd::stiffness_factor(t, i, solid->kernel());
     // bonds that span too few directions: a thin particle if damage broke none of them (its
     // support is the body's shape: flaws and surfaces), else a free fragment (theory §2.4)

@@ -72,6 +72,17 @@ template <int D> inline bool correction_from_shape(const Mat<D> &M, Mat<D> &L)
   return true;
 }
 
+// L = M^-1 for a particle with at least kMinimumSupportBonds<D> intact bonds and a well
+// conditioned M; otherwise L = 0 and false (free fragment, or thin if damage broke none).
+template <int D> inline bool correction_from_support(int intact_bonds, const Mat<D> &M, Mat<D> &L)
+{
+  if (intact_bonds < kMinimumSupportBonds<D>) {
+    L.setZero();
+    return false;
+  }
+  return correction_from_shape<D>(M, L);
+}
+
 template <int D> inline void add_to_deformation_sum(Mat<D> &G, double omega, const Vec<D> &x, const Vec<D> &g)
 {
   G.noalias() += omega * x * g.transpose();
