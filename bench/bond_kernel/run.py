@@ -17,9 +17,9 @@ thread speed-up.
 
 Bandwidth: a STREAM-like read and triad loop (compiled here with the system C++ compiler,
 -O2, one thread and two threads) gives the machine's memory bandwidth; the bond loops stream
-4 + 8 bytes per bond in each pass (partner index and w_ij in passes 1 and 3, partner index and
-k_ij in pass 2; g_ij = w_ij X_ij and X_ij come from the gathered reference positions: 36
-bytes per bond and step; doc/architecture.rst), so bytes / Pair time is their achieved
+4 + 8 bytes per bond in passes 1 and 3 (partner index and w_ij) and 4 + 4 in pass 2 (partner
+index and k_ij / t, a float since 25 Dec); g_ij = w_ij X_ij and X_ij come from the gathered
+reference positions: 32 bytes per bond and step; doc/architecture.rst), so bytes / Pair time is their achieved
 bandwidth.
 
 Writes results.json and results.md next to this script; inputs and logs go to work/.
@@ -42,7 +42,7 @@ WORK = HERE / "work"
 sys.path.insert(0, str(ROOT / "bench" / "elastic_cost"))
 import run as ec  # noqa: E402  (the scenes and the log parser of bench/elastic_cost)
 
-BYTES_PER_BOND_STEP_3D = (4 + 8) + (4 + 8) + (4 + 8)
+BYTES_PER_BOND_STEP_3D = (4 + 8) + (4 + 4) + (4 + 8)    # passes 1, 2 (k_ij / t a float), 3
 
 STREAM_SRC = r"""
 #include <chrono>
@@ -188,7 +188,7 @@ def write_report(meta, results, path):
         L.append(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]:.1f} | {r[4]:.0f} | {r[5]:.2f} | {r[6]:.2f} | {r[7]:.2f} | {r[8]:.2f} "
                  f"| {r[9]:.1f} | {r[10]:.1f} | {r[11]:.2f} | {r[12]} | {r[13]} |")
     L += ["", "Ratios are of LAMMPS Loop time in the same repetition (medians); the speed-up is of the Pair "
-          "section (the only threaded part); GB/s = 36 bytes x bonds x steps / Pair time (the rows the "
+          "section (the only threaded part); GB/s = 32 bytes x bonds x steps / Pair time (the rows the "
           "bond loops stream; gathered F, A, x and x0 come from the caches); memory = LAMMPS's per-rank "
           "memory report (both styles count their own arrays)."]
     path.write_text("\n".join(L) + "\n")
