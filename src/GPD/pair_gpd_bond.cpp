@@ -661,10 +661,11 @@ template <int D> void PairGPDBond::update_corrections()
     // while it had none (a particle of a compressed specimen regaining 17 J at once, a disc
     // particle 81 J; decisions page)
     const bool was_fragment = bonds->flag(i, fragment_mask);
+    stiffness[i] = gpd::stiffness_factor(t, i, solid->kernel());
     int intact = 0;
     for (int k = 0; k < a.count[i]; k++) intact += gpd::row_active(a, i, k);
-    const bool ok = material && !was_fragment && gpd::correction_from_support<D>(intact, M, L);
-    stiffness[i] = gpd::stiffness_factor(t, i, solid->kernel());
+    const bool ok =
+        material && !was_fragment && gpd::correction_from_support<D>(intact, stiffness[i] < 1.0, M, L);
     // bonds that span too few directions: a thin particle if damage broke none of them (its
     // support is the body's shape: flaws and surfaces), else a free fragment (theory §2.4)
     const bool thin_i =

@@ -124,7 +124,7 @@ class PairGPDBond : public Pair {
   // local indices may have changed, and per particle when its bonds change
   int cache_stamp, cache_nlocal;
   std::vector<double> row_w;            // w_ij: g_ij = V_j gradW(X_ij) = w_ij X_ij
-  std::vector<float> row_k;             // hourglass stiffness k_ij (single precision)
+  std::vector<float> row_k;             // hourglass stiffness k_ij / t (single precision, t in the loops)
   std::vector<double> row_constants;    // s_i = sum_j g_ij (gpd::kRowConstants per particle)
   std::vector<double> particle_energy, particle_virial;    // per local particle, summed in order
   // Cauchy stresses of the local atoms from pass 2 (Voigt, 6 per atom), kept only when a fix

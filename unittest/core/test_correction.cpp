@@ -287,8 +287,8 @@ TEST(Correction, CollinearBondsAreFragment)
   EXPECT_LT((L * M2 - Mat<2>::Identity()).cwiseAbs().maxCoeff(), 1e-14);
 }
 
-// A particle needs d + 2 intact bonds for a deformation gradient of its own, however well
-// its few bonds span the space (decisions page, "Fewest bonds d + 2").
+// A particle that damage broke bonds of needs d + 2 intact bonds for a deformation gradient of
+// its own, however well its few bonds span the space (decisions page, "Fewest bonds d + 2").
 template <int D> void check_minimum_support(const std::vector<Vec<D>> &bonds)
 {
   const Kernel W(KernelType::CubicSpline, D, 1.0);
@@ -298,13 +298,16 @@ template <int D> void check_minimum_support(const std::vector<Vec<D>> &bonds)
     const int count = (int) n + 1;
     Mat<D> L = Mat<D>::Constant(7.0), Lshape;
     const bool spans = gpd::correction_from_shape<D>(M, Lshape);
-    const bool own = gpd::correction_from_support<D>(count, M, L);
+    const bool own = gpd::correction_from_support<D>(count, true, M, L);    // damaged
     if (count < D) EXPECT_FALSE(spans) << count;
     EXPECT_EQ(own, count >= D + 2 && spans) << count;
     if (own)
       EXPECT_LT((L * M - Mat<D>::Identity()).cwiseAbs().maxCoeff(), 1e-13) << count;
     else
       EXPECT_TRUE(L.isZero(0.0)) << count;
+    // an undamaged particle: only the shape matrix decides (its support is the body's shape)
+    Mat<D> Lu;
+    EXPECT_EQ(gpd::correction_from_support<D>(count, false, M, Lu), spans) << count;
   }
 }
 
@@ -318,7 +321,7 @@ TEST(Correction, FewerThanDPlusTwoBondsAreNoSupport)
     gpd::add_to_shape_matrix<2>(M, 1.0, Vec<2>(W.gradient<2>(X)), X);
   Mat<2> L;
   EXPECT_TRUE(gpd::correction_from_shape<2>(M, L));       // three bonds span the plane well
-  EXPECT_FALSE(gpd::correction_from_support<2>(3, M, L));  // but are no support of their own
+  EXPECT_FALSE(gpd::correction_from_support<2>(3, true, M, L));  // but no support of a damaged particle
   // 3D: 5 bonds
   check_minimum_support<3>({Vec<3>(1.0, 0.0, 0.0), Vec<3>(0.0, 1.0, 0.0), Vec<3>(0.0, 0.0, 1.0),
                             Vec<3>(-0.6, 0.5, 0.4), Vec<3>(0.3, -0.8, 0.5), Vec<3>(0.5, 0.5, -0.6)});

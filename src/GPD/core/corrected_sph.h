@@ -21,11 +21,11 @@ namespace gpd {
 // particle's intact bonds no longer span the space: it is a free fragment (theory §2.4).
 constexpr double kFragmentConditionLimit = 2.0e-1;
 
-// Fewest intact bonds that give a particle a deformation gradient of its own (theory §2.4):
-// D + 2. With D + 1 or fewer partners F_i is the deformation of one simplex of (damaged)
-// neighbours, with at most D redundant equations, and the break that leaves it so can put
-// the neighbourhood's non-affine motion into it as strain (a disc particle of test_impact.py
-// from 5e-3 J to 26 J at once when it went from 4 bonds to 3; decisions page).
+// Fewest intact bonds that give a particle that damage broke bonds of a deformation gradient
+// of its own (theory §2.4): D + 2. With D + 1 or fewer partners F_i is the deformation of one
+// simplex of damaged neighbours, with at most D redundant equations, and the break that
+// leaves it so can put the neighbourhood's non-affine motion into it as strain (a disc
+// particle of test_impact.py from 5e-3 J to 26 J at once, 4 bonds to 3; decisions page).
 template <int D> constexpr int kMinimumSupportBonds = D + 2;
 
 // D x D block stored row-major at a (per-particle arrays of the pair: F, A, L).
@@ -72,11 +72,13 @@ template <int D> inline bool correction_from_shape(const Mat<D> &M, Mat<D> &L)
   return true;
 }
 
-// L = M^-1 for a particle with at least kMinimumSupportBonds<D> intact bonds and a well
-// conditioned M; otherwise L = 0 and false (free fragment, or thin if damage broke none).
-template <int D> inline bool correction_from_support(int intact_bonds, const Mat<D> &M, Mat<D> &L)
+// L = M^-1 for a well conditioned M and, if damage broke bonds of the particle, at least
+// kMinimumSupportBonds<D> intact ones; otherwise L = 0 and false (free fragment, or thin if
+// damage broke none). The count applies to damaged particles only: an undamaged support is
+// the body's shape (flaws, surfaces, other types), which the thin test judges.
+template <int D> inline bool correction_from_support(int intact_bonds, bool damaged, const Mat<D> &M, Mat<D> &L)
 {
-  if (intact_bonds < kMinimumSupportBonds<D>) {
+  if (damaged && intact_bonds < kMinimumSupportBonds<D>) {
     L.setZero();
     return false;
   }
