@@ -597,10 +597,14 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
         }
         continue;
       }
+      // along the line of centres the overlap is the elastic shortening the pair had when its
+      // bond broke or when both sides became fragments (they lose their stress at once, with
+      // the pair still compressed): its recovery is bounded as a body pair's (eq. 25a), or it
+      // throws the fragments apart (+7.6 J in 10 steps of a 268 J impact)
       const double rsq = xij.squaredNorm();
       if (gpd::crack_faces_touch(rsq, r0 * r0)) {
         const double r = std::sqrt(rsq);
-        contact(i, j, Vec(xij / r), w, r0 - r, kUnbounded);
+        contact(i, j, Vec(xij / r), w, r0 - r, r0);
       }
     }
     // separate bodies from the neighbor list, in the order of the partners' IDs: the sum of a

@@ -66,7 +66,9 @@ def energy_rows(log):
     return gpdtest.thermo_rows(log, 9)
 
 
-CASES = [(50, 0.45), (50, 0.51), (50, 0.68), (50, 0.8), (50, 0.85), (500, 0.85), (2000, 0.85)]
+# (50, 0.55): two fragments' broken bonds, still compressed when both sides lost their stress,
+# threw the particles apart while their recovery was not bounded (2.85 % of ke0; 0.80 % now)
+CASES = [(50, 0.45), (50, 0.51), (50, 0.55), (50, 0.68), (50, 0.8), (50, 0.85), (500, 0.85), (2000, 0.85)]
 KNOWN_MISSES = {(50, 0.51): "1.04 %"}
 _runs = {}
 
@@ -108,8 +110,9 @@ def test_energy_account_closes(tmp_path_factory, v, dtf):
 
 @pytest.mark.parametrize("v,dtf", [
     pytest.param(v, dtf, marks=pytest.mark.xfail(
-        strict=True, reason=f"known miss: crack-face contacts put {KNOWN_MISSES[(v, dtf)]} of ke0 in "
-                            "within 10 steps after a burst of breaks")) if (v, dtf) in KNOWN_MISSES else (v, dtf)
+        strict=True, reason=f"known miss ({KNOWN_MISSES[(v, dtf)]} of ke0): a body pair whose overlap "
+                            "is recovered at the pair's speed (eq. 25a) bounces back at 50 m/s, and the "
+                            "10-step window holds the second half of the bounce only")) if (v, dtf) in KNOWN_MISSES else (v, dtf)
     for v, dtf in CASES])
 def test_contacts_add_no_energy(tmp_path_factory, v, dtf):
     d = impact(tmp_path_factory, v, dtf)
