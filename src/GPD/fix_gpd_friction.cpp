@@ -521,7 +521,7 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
   const double reachsq = touch * touch * (1.0 + gpd::kLateralReach * gpd::kLateralReach);
 
   auto contact = [&](int i, int j, const Vec &n, const Vec &w, double overlap, double reach, double c_i = 1.0,
-                     double c_j = 1.0) {
+                     double c_j = 1.0, const Vec *w_pair = nullptr) {
     // a particle of the prescribed group moves as imposed: it has infinite mass for the pair
     const bool fixed_i = (mask[i] & prescribed_bit) != 0, fixed_j = (mask[j] & prescribed_bit) != 0;
     if (fixed_i && fixed_j) return;
@@ -535,7 +535,13 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
     // a body pair's overlap is bounded also against a particle of prescribed motion: its gap
     // is measured along surface normals there too (a specimen's corner losing bonds next to
     // a platen's edge was thrown off at 726 m/s); the approach is still stopped
-    const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, overlap), reach);
+    // a face pair (w_pair: the particles' own relative velocity) sends its two particles apart
+    // no faster than they approach or than its recovery (eq. 30d)
+    const double cap = w_pair ? gpd::face_normal_cap<D>(lw, gpd::shared_contact_mass(mass_of[i], mass_of[j], fixed_i,
+                                                                                      fixed_j, ncontact[i], ncontact[j]),
+                                                        dt, n, w, *w_pair, std::max(0.0, overlap), reach)
+                              : std::numeric_limits<double>::infinity();
+    const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, overlap), reach, cap);
     if (c.mode == gpd::ContactMode::Open) return;
     // summed per particle, added to f after all contacts (a prescribed particle's is only
     // reported: its motion is imposed)
@@ -593,7 +599,7 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
           // the response of the jump to the pair force (eq. 30c): each side's weight in Fbar
           const double wi = !solid.has_gradient(i) ? 0.0 : !solid.has_gradient(j) ? 1.0 : 0.5, wj = 1.0 - wi;
           const Vec si = Eigen::Map<const Vec>(fdot[i] + 9), sj = Eigen::Map<const Vec>(fdot[j] + 9);
-          contact(i, j, g.n, g.rate, -g.gap, kUnbounded, 1.0 - wi * si.dot(X), 1.0 + wj * sj.dot(X));
+          contact(i, j, g.n, g.rate, -g.gap, kUnbounded, 1.0 - wi * si.dot(X), 1.0 + wj * sj.dot(X), &w);
         }
         continue;
       }

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -235,4 +236,45 @@ TEST(FaceContact, JumpResponseToAPairForce)
     EXPECT_GT(cj, 1.0);
     std::printf("[ FACE ] X_ij (%g, %g): c_i %.3f, c_j %.3f\n", Xij[0], Xij[1], ci, cj);
   }
+}
+
+// eq. 30d: a face pair whose jump closes while its two particles separate (the sides expand
+// along the normal faster than the particles part) gets no push that sends the particles
+// apart faster than they came; a loaded face, whose particles approach, keeps the force that
+// stops its jump; and the normal force never does positive work on the particles' own normal
+// motion beyond the recovery of an overlap.
+TEST(FaceContact, NormalForceSendsTheParticlesApartNoFasterThanTheyCame)
+{
+  gpd::FrictionLaw law;
+  law.mu_k = law.mu_s = 0.5;
+  law.overlap_rate = 0.1;
+  const double dt = 1e-3, m_face = 3.0, m_pair = 1.0;
+  const Vec<2> n(0.6, 0.8), t(-0.8, 0.6);
+  const double inf = std::numeric_limits<double>::infinity();
+  // (jump rate, the particles' relative velocity): the jump closes at 2 in every case
+  const Vec<2> jump = -2.0 * n + 0.1 * t;
+  for (const double wn : {3.0, 0.5, 0.0, -0.2, -1.0, -5.0}) {
+    const Vec<2> w = wn * n + 0.3 * t;
+    const double cap = gpd::face_normal_cap<2>(law, m_pair, dt, n, jump, w, 0.0, inf);
+    const auto c = gpd::ideal_plastic_contact<2>(law, m_face, dt, n, jump, 0.0, inf, cap);
+    const double uncapped = m_face * 2.0 / dt;
+    // the force the balance of two forces asks for, or the cap, whichever is smaller
+    EXPECT_NEAR(c.normal, std::min(uncapped, m_pair * std::max(0.0, -2.0 * wn) / dt), 1e-9 * uncapped) << wn;
+    if (wn >= 0.0) EXPECT_EQ(c.mode, gpd::ContactMode::Open) << wn;
+    // the particles' normal velocity after the force: at most the reverse of their approach
+    // (and unchanged for particles that separate already)
+    const double after = wn + dt * c.normal / m_pair;
+    EXPECT_LE(after, std::max(wn, -wn) + 1e-12) << wn;
+    // the step's work on their normal motion, force times the mean velocity: never positive
+    EXPECT_LE(c.normal * 0.5 * (wn + after), 1e-9) << wn;
+    // friction stays within the cone of the normal force it has
+    EXPECT_LE(c.tangential, law.mu_s * c.normal * (1.0 + 1e-12)) << wn;
+  }
+  // a loaded face: particles approaching as fast as the jump closes keep the full force
+  const double cap = gpd::face_normal_cap<2>(law, m_pair, dt, n, jump, Vec<2>(-2.0 * n), 0.0, inf);
+  EXPECT_NEAR(gpd::ideal_plastic_contact<2>(law, m_pair, dt, n, jump, 0.0, inf, cap).normal, m_pair * 2.0 / dt, 1e-9);
+  // an overlap is still recovered at its rate by particles at rest
+  const double overlap = 1e-4;
+  const double cap_rest = gpd::face_normal_cap<2>(law, m_pair, dt, n, Vec<2>::Zero(), Vec<2>::Zero(), overlap, inf);
+  EXPECT_NEAR(cap_rest, m_pair * law.overlap_rate * overlap / dt / dt, 1e-12 * cap_rest);
 }

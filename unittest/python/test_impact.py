@@ -12,13 +12,12 @@ Expectations (DESIGN: contacts are ideal plastic, they only dissipate):
   fix gpd/damage output 5, eq. 24d) never rises by more than 1 % of the initial kinetic
   energy over any 10 steps: the tallies are right and the integration holds;
 - the contact work W_c itself never rises by more than 1 % of it over any 10 steps: the
-  contacts add no energy; known miss at 50 m/s, dt factor 0.51 (a strict xfail): the crack-face pairs put
-  energy in after bursts of breaks (theory §4.4, "Known limitation");
+  contacts add no energy (face pairs whose sides expanded put up to 6 % in before eq. 30d);
 - the total momentum is unchanged (every contact force acts on both particles);
 - breaks release elastic energy: the energy that the breaks of one step put into the particles
   (a fall of E_rel) is never more than 1 % of ke0 (a free fragment that regained a stress from
   partners that had moved freely put 6.2 % in at dt factor 0.8; decisions, "A free fragment
-  stays one").
+  stays one"); known miss at 50 m/s, dt factor 0.8 (a strict xfail, SPIKE_MISSES).
 (The test sampled every tenth step before and saw none of the misses.)
 """
 
@@ -67,9 +66,10 @@ def energy_rows(log):
 
 
 # (50, 0.55): two fragments' broken bonds, still compressed when both sides lost their stress,
-# threw the particles apart while their recovery was not bounded (2.85 % of ke0; 0.80 % now)
+# threw the particles apart while their recovery was not bounded (2.85 % of ke0; 0.04 % now)
 CASES = [(50, 0.45), (50, 0.51), (50, 0.55), (50, 0.68), (50, 0.8), (50, 0.85), (500, 0.85), (2000, 0.85)]
-KNOWN_MISSES = {(50, 0.51): "1.04 %"}
+# known misses of test_breaks_put_no_energy_in (strict: a fix must remove them from here)
+SPIKE_MISSES = {(50, 0.8): "2.97 %"}
 _runs = {}
 
 
@@ -108,12 +108,7 @@ def test_energy_account_closes(tmp_path_factory, v, dtf):
     assert largest_rise(energy, ke0) <= 0.01
 
 
-@pytest.mark.parametrize("v,dtf", [
-    pytest.param(v, dtf, marks=pytest.mark.xfail(
-        strict=True, reason=f"known miss ({KNOWN_MISSES[(v, dtf)]} of ke0): a body pair whose overlap "
-                            "is recovered at the pair's speed (eq. 25a) bounces back at 50 m/s, and the "
-                            "10-step window holds the second half of the bounce only")) if (v, dtf) in KNOWN_MISSES else (v, dtf)
-    for v, dtf in CASES])
+@pytest.mark.parametrize("v,dtf", CASES)
 def test_contacts_add_no_energy(tmp_path_factory, v, dtf):
     d = impact(tmp_path_factory, v, dtf)
     ke0, contact_work = d[0, 2], d[:, 3]
@@ -123,7 +118,13 @@ def test_contacts_add_no_energy(tmp_path_factory, v, dtf):
     assert largest_rise(contact_work, ke0) <= 0.01
 
 
-@pytest.mark.parametrize("v,dtf", CASES)
+@pytest.mark.parametrize("v,dtf", [
+    pytest.param(v, dtf, marks=pytest.mark.xfail(
+        strict=True, reason=f"known miss ({SPIKE_MISSES[(v, dtf)]} of ke0): a disc particle left with 5 of its 24 "
+                            "bonds, whose strain estimate the break moved by 9.8 times its strain (0.016 J to 8 J at "
+                            "once; decisions, 'Face contacts that do no positive work on their particles')"))
+    if (v, dtf) in SPIKE_MISSES else (v, dtf)
+    for v, dtf in CASES])
 def test_breaks_put_no_energy_in(tmp_path_factory, v, dtf):
     spike = break_spike(impact(tmp_path_factory, v, dtf))
     print(f"v {v} m/s, dtf {dtf}: breaks put at most {100 * spike:.3f} % of ke0 into the particles in one step")

@@ -47,29 +47,36 @@ template <int D> struct ContactForce {
 // beyond it the recovery speed is at most the pair's speed (eq. 25a).
 constexpr double kFreeOverlap = 0.01;
 
+// The normal velocity a pair is brought to: zero, or the separation that removes the fraction
+// beta of an overlap in one step. A pair already separating at least that fast feels nothing:
+// the overlap term sets a velocity, it does not add one at every step (which released the
+// energy of an overlap like a spring; eq. 25). An overlap larger than a small fraction of the
+// contact distance (reach) has appeared at once (a surface normal that turned, a particle
+// slipped between two, a pair still compressed when its bond broke): its recovery is no faster
+// than the pair moves (speed), so it cannot throw the pair apart (eq. 25a; reach infinite: no
+// bound).
+inline double recovery_target(const FrictionLaw &law, double dt, double overlap, double reach, double speed)
+{
+  if (!(overlap > 0.0)) return 0.0;
+  const double free = std::min(overlap, kFreeOverlap * reach);
+  return std::min(law.overlap_rate * overlap / dt, std::max(speed, law.overlap_rate * free / dt));
+}
+
 // n: unit normal from i to j; w: predicted relative velocity v_j - v_i; overlap >= 0 is how
 // far the pair is inside its contact distance (0 for a pair just touching); reach: the
-// contact distance (for the bound of eq. 25a; infinite: no bound).
+// contact distance (for the bound of eq. 25a; infinite: no bound); fn_cap: the largest normal
+// force (eq. 30d for a face pair; infinite: none).
 template <int D>
 inline ContactForce<D> ideal_plastic_contact(const FrictionLaw &law, double m_red, double dt, const Vec<D> &n,
                                              const Vec<D> &w, double overlap,
-                                             double reach = std::numeric_limits<double>::infinity())
+                                             double reach = std::numeric_limits<double>::infinity(),
+                                             double fn_cap = std::numeric_limits<double>::infinity())
 {
   ContactForce<D> c;
   const double wn = w.dot(n);
-  // the normal velocity the pair is brought to: zero, or the separation that removes the
-  // fraction beta of an overlap in one step. A pair already separating at least that fast
-  // feels nothing: the overlap term sets a velocity, it does not add one at every step
-  // (which released the energy of an overlap like a spring; eq. 25). An overlap larger than
-  // a small fraction of the contact distance has appeared at once (a surface normal that
-  // turned, a particle slipped between two): its recovery is no faster than the pair moves,
-  // so it cannot throw the pair apart (eq. 25a)
-  double target = 0.0;
-  if (overlap > 0.0) {
-    const double free = std::min(overlap, kFreeOverlap * reach);
-    target = std::min(law.overlap_rate * overlap / dt, std::max(w.norm(), law.overlap_rate * free / dt));
-  }
-  const double fn = wn < target ? m_red * (target - wn) / dt : 0.0;    // compressive normal force
+  const double target = recovery_target(law, dt, overlap, reach, w.norm());
+  // compressive normal force
+  const double fn = wn < target ? std::min(m_red * (target - wn) / dt, fn_cap) : 0.0;
   if (!(fn > 0.0)) return c;    // separating and not overlapping: no force, no friction
   c.normal = fn;
   c.on_j = fn * n;    // pushes j away from i along n
@@ -186,6 +193,25 @@ inline double face_contact_mass(double m_i, double m_j, double c_i, double c_j, 
   const double inv = (prescribed_i ? 0.0 : c_i / m_i) + (prescribed_j ? 0.0 : c_j / m_j);
   const double share = prescribed_i ? contacts_j : prescribed_j ? contacts_i : std::max(contacts_i, contacts_j);
   return (1.0 / inv) / std::max(share, 1.0);
+}
+
+// The largest normal force of a face pair (eq. 30d): the one that sends its two particles
+// apart along n no faster than they approach (restitution 1 on their own normal velocity
+// w_pair.n) or than the face's recovery target, with the pair's shared mass m_pair
+// (shared_contact_mass). The face force acts on the jump rate (eq. 30b), which the deformation
+// of the sides is part of: where the sides expand along n faster than the particles separate,
+// the jump closes while the particles move apart, and a force on the two particles alone that
+// stopped it pushed them apart and did positive work (+17 J within 10 steps of a 268 J disc
+// impact). With the cap the normal force does no work on the particles' relative normal
+// motion beyond the recovery; a loaded face, whose particles approach as its jump closes,
+// keeps its force. Zero when the particles separate at least at the target speed.
+template <int D>
+inline double face_normal_cap(const FrictionLaw &law, double m_pair, double dt, const Vec<D> &n, const Vec<D> &jump_rate,
+                              const Vec<D> &w_pair, double overlap, double reach)
+{
+  const double target = recovery_target(law, dt, overlap, reach, jump_rate.norm());
+  const double wn = w_pair.dot(n);
+  return std::max(0.0, m_pair * (std::max(-wn, target) - wn) / dt);
 }
 
 // A face pair is in contact while its gap is closed (within the touch band of its reference
