@@ -532,15 +532,16 @@ template <int D> void FixGPDFriction::apply(int pass, double &dwork, double &dst
     const double mred =
         gpd::face_contact_mass(mass_of[i], mass_of[j], c_i, c_j, fixed_i, fixed_j, ncontact[i], ncontact[j]);
     const gpd::FrictionLaw &lw = laws(type[i], type[j]);
-    // a body pair's overlap is bounded also against a particle of prescribed motion: its gap
-    // is measured along surface normals there too (a specimen's corner losing bonds next to
-    // a platen's edge was thrown off at 726 m/s); the approach is still stopped
     // a face pair (w_pair: the particles' own relative velocity) sends its two particles apart
     // no faster than they approach or than its recovery (eq. 30d)
     const double cap = w_pair ? gpd::face_normal_cap<D>(lw, gpd::shared_contact_mass(mass_of[i], mass_of[j], fixed_i,
                                                                                       fixed_j, ncontact[i], ncontact[j]),
                                                         dt, n, w, *w_pair, std::max(0.0, overlap), reach)
                               : std::numeric_limits<double>::infinity();
+    // the overlap recovery bounded by reach (eq. 25a); a body pair's is bounded also against a
+    // particle of prescribed motion: its gap is measured along surface normals there too (a
+    // specimen's corner losing bonds next to a platen's edge was thrown off at 726 m/s); the
+    // approach is still stopped
     const auto c = gpd::ideal_plastic_contact<D>(lw, mred, dt, n, w, std::max(0.0, overlap), reach, cap);
     if (c.mode == gpd::ContactMode::Open) return;
     // summed per particle, added to f after all contacts (a prescribed particle's is only

@@ -12,7 +12,8 @@ Expectations (DESIGN: contacts are ideal plastic, they only dissipate):
   fix gpd/damage output 5, eq. 24d) never rises by more than 1 % of the initial kinetic
   energy over any 10 steps: the tallies are right and the integration holds;
 - the contact work W_c itself never rises by more than 1 % of it over any 10 steps: the
-  contacts add no energy (face pairs whose sides expanded put up to 6 % in before eq. 30d);
+  contacts add no energy (before the bounds of eqs. 25a on broken bonds along their line of
+  centres and 30d on face pairs, 25 Dec, up to 2.85 % in the sweep of bench/impact_energy);
 - the total momentum is unchanged (every contact force acts on both particles);
 - breaks release elastic energy: the energy that the breaks of one step put into the particles
   (a fall of E_rel) is never more than 1 % of ke0 (a free fragment that regained a stress from
