@@ -37,7 +37,7 @@ using namespace FixConst;
 
 FixGPDDamage::FixGPDDamage(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), softening(false), cone_auto(true), cone(0.0), smooth(false), contact(true), screen(true),
-    flaws_applied(false), pair(nullptr), bonds(nullptr), col_cohesive(-1), col_face(-1), damage_stale(0), nmax(0),
+    flaws_applied(false), pair(nullptr), bonds(nullptr), col_cohesive(-1), col_release(-1), col_face(-1), damage_stale(0), nmax(0),
     sigma(nullptr), damage(nullptr), ndamage(0), lambda_min(nullptr), mixed(nullptr), lambda_ready(false)
 {
   // strength overrides per type: 'type T' selects the types that the strength keywords after
@@ -268,7 +268,10 @@ void FixGPDDamage::init()
   if (modify->get_fix_by_style("^gpd/damage").size() > 1)
     error->all(FLERR, "fix gpd/damage: only one fix gpd/damage may be defined; give all its keywords in one "
                       "command (use 'type T' for per-type strengths)");
-  if (softening) col_cohesive = bonds->add_bond_column("cohesive", 2);
+  if (softening) {
+    col_cohesive = bonds->add_bond_column("cohesive", 2);
+    col_release = bonds->add_bond_column("cohesive_release", 1);
+  }
   col_face = bonds->add_bond_column("face_normal", 3);
   damage_stale = bonds->add_atom_flag("damage_stale", true);
 
@@ -538,6 +541,10 @@ void FixGPDDamage::evaluate()
   const int dim = domain->dimension;
   const bool by_particle = screen && lambda_ready;
   if (by_particle && quiet_step(solid)) {
+    if (dim == 2)
+      break_bridges<2>(solid);
+    else
+      break_bridges<3>(solid);
     bonds->commit_breaks();
     return;
   }
@@ -589,7 +596,6 @@ void FixGPDDamage::evaluate()
 
   double **x = atom->x;
   const tagint *tag = atom->tag;
-  double *cohesive = softening ? bonds->writable_bond_column(col_cohesive) : nullptr;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit) || !model.has_material(type[i])) continue;
     if (by_particle && mixed[i] == 0.0 && gpd::bonds_screened(bound[i], b_max, lambda_min[i], SCREEN_MARGIN))
@@ -622,14 +628,79 @@ void FixGPDDamage::evaluate()
       bonds->break_bond(i, k, pf.mode == gpd::Onset::Tension ? gpd::BreakReason::Tension : gpd::BreakReason::Shear,
                         true);
       set_face_normal(solid, i, j, t.slot(i, k), pf.normal);
-      if (softening) {    // the crack opens against a cohesive traction (eqs. 24a-24c)
-        bonds->set_bond_bits(i, k, gpd::bond_bits::kCohesive, 0);
-        cohesive[2 * t.slot(i, k)] = r;
-        cohesive[2 * t.slot(i, k) + 1] = 0.0;
-      }
+      if (softening) start_cohesive(t, i, k, r);    // the crack opens against a cohesive traction
     }
   }
+  if (dim == 2)
+    break_bridges<2>(solid);
+  else
+    break_bridges<3>(solid);
   bonds->commit_breaks();
+}
+
+// law softening: a bond just broken at length r carries a cohesive traction from the next
+// step's forces on (eqs. 24a-24c); the energy its break releases is charged to it then (eq. 24e)
+void FixGPDDamage::start_cohesive(const gpd::BondTable &t, int i, int k, double r)
+{
+  bonds->set_bond_bits(i, k, gpd::bond_bits::kCohesive | gpd::bond_bits::kUncharged, 0);
+  double *hist = bonds->writable_bond_column(col_cohesive) + 2 * t.slot(i, k);
+  hist[0] = r;
+  hist[1] = 0.0;
+  bonds->writable_bond_column(col_release)[t.slot(i, k)] = 0.0;
+}
+
+// law softening, intact bonds across an opening crack (eq. 22f): next to damage (a particle
+// with a broken bond at either end), a bond longer than its reference length and than either
+// side's deformation makes it, by more than its elastic opening at strength, fails in tension.
+// Collective (the damage of the ghosts is communicated); both ends decide from the same data.
+template <int D> void FixGPDDamage::break_bridges(const GPDSolidState &solid)
+{
+  if (!softening || bonds->broken_total() == 0.0) return;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  damage_all.assign(nall, 0.0);
+  std::copy(damage, damage + nlocal, damage_all.begin());
+  comm_fields.clear();
+  comm_fields.add(damage_all.data(), 1, 1);
+  comm->forward_comm(this, comm_fields.width());
+
+  const gpd::BondTable t = bonds->table();
+  const gpd::SolidModel &model = pair->model();
+  const int *type = atom->type;
+  const int *mask = atom->mask;
+  const tagint *tag = atom->tag;
+  double **x = atom->x;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit) || !model.has_material(type[i])) continue;
+    for (int k = 0; k < t.bonds(i); k++) {
+      if (!t.intact(i, k) || bonds->pending(i, k)) continue;
+      const int j = t.partner_of(i, k);
+      if (j < 0 || !(mask[j] & groupbit) || !model.has_material(type[j])) continue;
+      if (damage_all[i] == 0.0 && damage_all[j] == 0.0) continue;
+      const bool free_i = !solid.has_gradient(i), free_j = !solid.has_gradient(j);
+      if (free_i && free_j) continue;
+      // a free fragment takes the deformation of the other side
+      const gpd::Mat<D> Fi = free_i ? solid.deformation<D>(j) : solid.deformation<D>(i);
+      const gpd::Mat<D> Fj = free_j ? solid.deformation<D>(i) : solid.deformation<D>(j);
+      double X3[3];
+      if (!bonds->reference_vector(i, k, X3)) continue;
+      gpd::Vec<D> X, xij;
+      for (int d = 0; d < D; d++) {
+        X[d] = X3[d];
+        xij[d] = x[j][d] - x[i][d];
+      }
+      const gpd::Strength &st = gpd::bond_strength(strength[type[i]], type[i], strength[type[j]], type[j]);
+      const double lambda = heterogeneity.factor(tag[i], bonds->partner_tag(i, k));
+      if (!gpd::crack_through_bond<D>(Fi, Fj, X, xij, lambda * st.sigma_t, st.youngs)) continue;
+      bonds->break_bond(i, k, gpd::BreakReason::Tension, true);
+      // the face: normal to the bond, from the lower to the higher atom ID (both ends alike)
+      const double r = xij.norm();
+      gpd::Vec3 n(0.0, 0.0, 0.0);
+      for (int d = 0; d < D; d++) n[d] = (tag[i] < bonds->partner_tag(i, k) ? 1.0 : -1.0) * xij[d] / r;
+      set_face_normal(solid, i, j, t.slot(i, k), n);
+      start_cohesive(t, i, k, r);
+    }
+  }
 }
 
 // The crack face of a bond that broke: the failure plane the criterion found, pulled back to
@@ -700,10 +771,18 @@ void FixGPDDamage::post_force(int)
     const double mass = atom->rmass_flag ? atom->rmass[i] : atom->mass[type[i]];
     area[i] = gpd::crack_area_share(dim, model.volume(mass, type[i]), len);
   }
+  // the energy released per bond lost by the atoms whose breaks the pair applied at this
+  // step (the same step on every rank), charged to the cohesive budget of those bonds (eq. 24e)
+  const double *release = pair->release_per_break(update->ntimestep);
+  if (release) {
+    release_share.assign(nall, 0.0);
+    std::copy(release, release + nlocal, release_share.begin());
+  }
   comm_fields.clear();
   comm_fields.add(area.data(), 1, 1);
   // the ghosts' velocities for the opening rate of the cohesive work (without comm_modify vel)
   comm_fields.add(atom->v[0], 3, 3);
+  if (release) comm_fields.add(release_share.data(), 1, 1);
   comm->forward_comm(this, comm_fields.width());
 
   double **x = atom->x;
@@ -712,11 +791,18 @@ void FixGPDDamage::post_force(int)
   const tagint *tag = atom->tag;
   const double dt = update->dt;
   double *cohesive = bonds->writable_bond_column(col_cohesive);
+  double *released = bonds->writable_bond_column(col_release);
   for (int i = 0; i < nlocal; i++) {
     for (int k = 0; k < t.bonds(i); k++) {
-      if (!cohesive_now(t.bits_of(i, k))) continue;
+      const int bits = t.bits_of(i, k);
+      if (!cohesive_now(bits)) continue;
       const int j = t.partner_of(i, k);
       if (j < 0) continue;
+      // the first step of its cohesive force: both ends charge the bond with the same energy
+      if (bits & gpd::bond_bits::kUncharged) {
+        released[t.slot(i, k)] = release ? release_share[i] + release_share[j] : 0.0;
+        bonds->set_bond_bits(i, k, 0, gpd::bond_bits::kUncharged);
+      }
       double e[3] = {0.0, 0.0, 0.0}, r = 0.0;
       for (int d = 0; d < dim; d++) {
         e[d] = x[j][d] - x[i][d];
@@ -728,15 +814,15 @@ void FixGPDDamage::post_force(int)
       const gpd::CohesiveLaw law(st.sigma_t, heterogeneity.factor(tag[i], bonds->partner_tag(i, k)),
                                  st.fracture_energy, st.youngs, dim);
       double *hist = &cohesive[2 * t.slot(i, k)];
-      gpd::CohesiveState cs{hist[0], hist[1]};
+      gpd::CohesiveState cs{hist[0], hist[1], released[t.slot(i, k)]};
+      const double a_ij = 0.5 * (area[i] + area[j]);
       bool fully_open = false;
-      const double traction = law.traction(r, cs, fully_open);
+      const double traction = law.traction(r, cs, a_ij, fully_open);
       hist[1] = cs.w_max;
       if (fully_open) {
         bonds->set_bond_bits(i, k, 0, gpd::bond_bits::kCohesive);    // a free crack face from now on
         continue;
       }
-      const double a_ij = 0.5 * (area[i] + area[j]);
       for (int d = 0; d < dim; d++) f[i][d] += a_ij * traction * e[d] / r;
       // work done on the law as the faces open (the half-step opening rate), once per bond
       if (!in_setup && tag[i] < bonds->partner_tag(i, k)) {

@@ -15,6 +15,7 @@ FixStyle(gpd/damage,FixGPDDamage);
 
 #include "gpd_comm.h"
 
+#include "bond_table.h"
 #include "failure.h"
 #include "flaw.h"
 #include "heterogeneity.h"
@@ -77,6 +78,7 @@ class FixGPDDamage : public Fix {
   class PairGPDBond *pair;
   class FixGPDBonds *bonds;
   int col_cohesive;     // the store's per-bond column: length at break, largest opening
+  int col_release;      // ... and the elastic energy the bond's break released (eq. 24e)
   int col_face;         // the store's per-bond column: reference normal of the crack face (3)
   int damage_stale;     // the store's flag: D_i must be recomputed
 
@@ -86,6 +88,8 @@ class FixGPDDamage : public Fix {
   std::vector<double> gauge;      // failure gauge of local and ghost atoms, work array
   std::vector<double> bound;      // upper bound of the gauge of local and ghost atoms, work array
   std::vector<double> area;       // crack-area share of local and ghost atoms (eq. 24b)
+  std::vector<double> damage_all;       // D_i of local and ghost atoms (eq. 22f)
+  std::vector<double> release_share;    // energy released per bond lost, local and ghost atoms (eq. 24e)
   double cohesive_work_local = 0.0;    // work done on the cohesive law by this rank's bonds
   bool in_setup = false;
   GPDCommFields comm_fields;
@@ -102,6 +106,8 @@ class FixGPDDamage : public Fix {
   void apply_flaws();
   void evaluate();
   void update_damage();
+  template <int D> void break_bridges(const struct GPDSolidState &solid);
+  void start_cohesive(const gpd::BondTable &t, int i, int k, double r);
   void screen_bounds();
   bool quiet_step(const struct GPDSolidState &solid);
   double gauge_bound(int type, const double *voigt) const;

@@ -711,6 +711,9 @@ template <int D> void PairGPDBond::energy_before_breaks()
   release_set.clear();
   energy_before.clear();
   in_release.assign(nlocal, 0);
+  breaks_applied.assign(nlocal, 0);
+  for (const int i : break_atoms)
+    for (int k = 0; k < bonds->bonds_of(i); k++) breaks_applied[i] += bonds->pending(i, k);
   for (int i = 0; i < nlocal; i++) {
     bool changes = losing[i];
     for (int m = 0; m < a.count[i] && !changes; m++) changes = gpd::row_active(a, i, m) && losing[a.partner[a.row(i) + m]];
@@ -963,7 +966,14 @@ template <int D> void PairGPDBond::compute_dim()
   // number of threads)
   if (releasing) {
     double released = 0.0;
-    for (size_t n = 0; n < release_set.size(); n++) released += energy_before[n] - particle_energy[release_set[n]];
+    break_release.assign(nlocal, 0.0);
+    for (size_t n = 0; n < release_set.size(); n++) {
+      const int i = release_set[n];
+      const double e = energy_before[n] - particle_energy[i];
+      released += e;
+      if (breaks_applied[i] > 0) break_release[i] = e / breaks_applied[i];
+    }
+    release_step = update->ntimestep;
     bonds->add_released_energy(released);
   }
   if (energy) {

@@ -91,6 +91,13 @@ class PairGPDBond : public Pair {
   // a fix that reads the Cauchy stresses at every step asks in its init() (after the pair's):
   // pass 2 then keeps them, from the same evaluation of the law as the forces (GPDSolidState::sigma)
   void request_cauchy_stress() { cauchy_wanted = true; }
+  // the elastic energy released per bond broken, of each local atom that lost bonds at step
+  // `step` (theory eq. 24e: law softening charges it to the bonds' cohesive budget); nullptr
+  // when no breaks were applied at that step
+  const double *release_per_break(bigint step) const
+  {
+    return step == release_step ? break_release.data() : nullptr;
+  }
 
  protected:
   gpd::SolidSettings params;
@@ -138,6 +145,10 @@ class PairGPDBond : public Pair {
   std::vector<int> break_atoms, release_set;
   std::vector<double> energy_before;
   std::vector<char> in_release;
+  // per local atom: the bonds it loses at this step and the energy it released per bond lost
+  std::vector<int> breaks_applied;
+  std::vector<double> break_release;
+  bigint release_step = -1;
 
   void allocate();
   void grow_work_arrays();

@@ -8,6 +8,10 @@
 
 #include <cmath>
 
+namespace {
+constexpr double kArea = 1e-6;    // crack-area weight of the bond (m^2)
+}
+
 TEST(Cohesive, KappaAndCriticalOpening)
 {
   EXPECT_DOUBLE_EQ(gpd::cohesive_kappa(2), M_PI / 4.0);
@@ -26,18 +30,18 @@ TEST(Cohesive, LoadingBranchDissipatesHalfStrengthTimesCriticalOpening)
   bool open = false;
   // monotonic opening: t(w) = sigma_b (1 - w / w_c); work integral by the trapezoidal rule
   const int n = 20000;
-  double work = 0.0, t_prev = law.traction(r_b, st, open);
+  double work = 0.0, t_prev = law.traction(r_b, st, kArea, open);
   EXPECT_DOUBLE_EQ(t_prev, 4e6);
   for (int k = 1; k <= n + 10; ++k) {
     const double w = 1.001 * law.w_c * k / n;
-    const double t = law.traction(r_b + w, st, open);
+    const double t = law.traction(r_b + w, st, kArea, open);
     if (k <= n) EXPECT_NEAR(t, 4e6 * std::max(0.0, 1.0 - w / law.w_c), 1e-6);
     work += 0.5 * (t + t_prev) * (1.001 * law.w_c / n);
     t_prev = t;
   }
   EXPECT_TRUE(open);
   EXPECT_NEAR(work, 0.5 * law.sigma_b * law.w_c, 2e-3 * 0.5 * law.sigma_b * law.w_c);
-  EXPECT_EQ(law.traction(r_b + 0.5 * law.w_c, st, open), 0.0);    // fully open stays open
+  EXPECT_EQ(law.traction(r_b + 0.5 * law.w_c, st, kArea, open), 0.0);    // fully open stays open
 }
 
 TEST(Cohesive, UnloadingGoesTowardsTheOriginWithACappedStiffness)
@@ -47,21 +51,53 @@ TEST(Cohesive, UnloadingGoesTowardsTheOriginWithACappedStiffness)
   gpd::CohesiveState st{r_b, 0.0};
   bool open = false;
   const double w1 = 0.4 * law.w_c;
-  const double t1 = law.traction(r_b + w1, st, open);
+  const double t1 = law.traction(r_b + w1, st, kArea, open);
   EXPECT_NEAR(st.w_max, w1, 1e-12 * w1);
   // back to half the opening: linear towards the origin from (w1, t1)
-  EXPECT_NEAR(law.traction(r_b + 0.5 * w1, st, open), 0.5 * t1, 1e-9 * t1);
+  EXPECT_NEAR(law.traction(r_b + 0.5 * w1, st, kArea, open), 0.5 * t1, 1e-9 * t1);
   EXPECT_NEAR(st.w_max, w1, 1e-12 * w1);    // history kept
-  EXPECT_EQ(law.traction(r_b - 1e-9, st, open), 0.0);    // closed: contact's business
+  EXPECT_EQ(law.traction(r_b - 1e-9, st, kArea, open), 0.0);    // closed: contact's business
   // reloading follows the unloading line back up to the envelope
-  EXPECT_NEAR(law.traction(r_b + w1, st, open), t1, 1e-9 * t1);
+  EXPECT_NEAR(law.traction(r_b + w1, st, kArea, open), t1, 1e-9 * t1);
   // right after the break (w_max below w_e = sigma_b r_b / E) the slope is capped at the
   // elastic stiffness sigma_b / w_e
   gpd::CohesiveState fresh{r_b, 0.0};
   const double w_e = law.sigma_b * r_b / E;
-  law.traction(r_b + 0.1 * w_e, fresh, open);
-  const double t_small = law.traction(r_b + 0.05 * w_e, fresh, open);
+  law.traction(r_b + 0.1 * w_e, fresh, kArea, open);
+  const double t_small = law.traction(r_b + 0.05 * w_e, fresh, kArea, open);
   EXPECT_LE(t_small / (0.05 * w_e), law.sigma_b / w_e * (1.0 + 1e-12));
+}
+
+TEST(Cohesive, TheEnergyTheBreakReleasedIsPartOfTheBondsFractureEnergy)
+{
+  // eq. 24e: a bond whose break released e dissipates area sigma_b w_c / 2 - e on opening
+  // fully, so that release and cohesive work together are its share of G_f
+  const double r_b = 1e-3;
+  const gpd::CohesiveLaw law(4e6, 1.0, 30.0, 60e9, 3);
+  const double share = 0.5 * kArea * law.sigma_b * law.w_c;
+  for (const double e : {0.0, 0.3 * share, -0.2 * share}) {
+    gpd::CohesiveState st{r_b, 0.0, e};
+    const double wc = law.critical_opening(st, kArea);
+    EXPECT_NEAR(wc, law.w_c * (1.0 - e / share), 1e-12 * law.w_c);
+    bool open = false;
+    const int n = 20000;
+    double work = 0.0, t_prev = law.traction(r_b, st, kArea, open);
+    EXPECT_DOUBLE_EQ(t_prev, law.sigma_b);    // the traction is continuous at the break
+    for (int k = 1; k <= n + 10; ++k) {
+      const double dw = 1.001 * wc / n;
+      const double t = law.traction(r_b + k * dw, st, kArea, open);
+      work += 0.5 * (t + t_prev) * dw;
+      t_prev = t;
+    }
+    EXPECT_TRUE(open);
+    EXPECT_NEAR(kArea * work + e, share, 2e-3 * share);
+  }
+  // a break that released the whole share leaves a free face at once
+  gpd::CohesiveState spent{r_b, 0.0, 1.5 * share};
+  bool open = false;
+  EXPECT_EQ(law.critical_opening(spent, kArea), 0.0);
+  EXPECT_EQ(law.traction(r_b + 1e-9, spent, kArea, open), 0.0);
+  EXPECT_TRUE(open);
 }
 
 TEST(Cohesive, AreaShareGivesTheStrengthPerUnitAreaOfAnIsotropicFamily)

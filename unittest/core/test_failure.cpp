@@ -620,3 +620,58 @@ TEST(BondFailure, CubicLatticeWithCoveringConeFailsAtSigmaC)
   }
   std::printf("[ BF ] simple cubic, support 3 dx: covering cone %.3f deg\n", cone * 180.0 / M_PI);
 }
+
+// ---- cracks through intact bonds (eq. 22f) ------------------------------------------
+
+// An affine deformation of any size is explained by both sides: no bond fails, however far it
+// stretches. A bond across an opening between two unloaded sides fails once its jump exceeds
+// kBridgeMargin times its elastic opening at strength, in 2D and 3D, at any bond angle; a
+// compressed bond, or one that one side's deformation explains, does not.
+TEST(BondFailure, CrackThroughBondOnlyForAnUnexplainedOpening)
+{
+  const double sigma_b = 6e6, E = 60e9, eps_b = sigma_b / E;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    gpd::Vec3 X(u(rng), u(rng), u(rng));
+    X *= 1e-3 * (0.5 + 0.5 * std::fabs(u(rng))) / X.norm();
+    // affine: stretch of up to 50 eps_b along X, plus a rotation-free shear
+    gpd::Mat3 A = gpd::Mat3::Identity();
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) A(a, b) += 50.0 * eps_b * u(rng);
+    EXPECT_FALSE(gpd::crack_through_bond<3>(A, A, X, gpd::Vec3(A * X), sigma_b, E));
+    // unloaded sides (F = I), the far end moved by a jump along a random direction m with
+    // m.X > 0: the bond fails exactly when |x| - |X| passes the margin
+    gpd::Vec3 m(u(rng), u(rng), u(rng));
+    m.normalize();
+    if (m.dot(X) < 0.0) m = -m;
+    const gpd::Mat3 I = gpd::Mat3::Identity();
+    const double margin = gpd::kBridgeMargin * eps_b * X.norm();
+    auto stretch_of = [&](double s) { return (X + s * m).norm() - X.norm(); };
+    // the jump size s that stretches the bond by 1.01 and 0.99 of the margin (bisection)
+    auto size_for = [&](double target) {
+      double lo = 0.0, hi = 1.0;
+      while (stretch_of(hi) < target) hi *= 2.0;
+      for (int it = 0; it < 200; ++it) (stretch_of(0.5 * (lo + hi)) < target ? lo : hi) = 0.5 * (lo + hi);
+      return 0.5 * (lo + hi);
+    };
+    EXPECT_TRUE(gpd::crack_through_bond<3>(I, I, X, gpd::Vec3(X + size_for(1.01 * margin) * m), sigma_b, E));
+    EXPECT_FALSE(gpd::crack_through_bond<3>(I, I, X, gpd::Vec3(X + size_for(0.99 * margin) * m), sigma_b, E));
+    // one side deformed so that it explains the length: intact
+    const gpd::Vec3 x = X + size_for(5.0 * margin) * m;
+    const gpd::Mat3 Fs = I + (x - X) * X.transpose() / X.squaredNorm();
+    EXPECT_FALSE(gpd::crack_through_bond<3>(Fs, I, X, x, sigma_b, E));
+    EXPECT_FALSE(gpd::crack_through_bond<3>(I, Fs, X, x, sigma_b, E));
+    // compressed bond whose sides' F are off by 20 eps_b: shorter than X, intact
+    const gpd::Mat3 C = (1.0 - 20.0 * eps_b) * I;
+    EXPECT_FALSE(gpd::crack_through_bond<3>(I, I, X, gpd::Vec3(C * X), sigma_b, E));
+  }
+  // 2D: a bond at 30 deg across a horizontal crack opened by 4 margins between unloaded sides
+  const gpd::Vec<2> X2(1e-3 * std::cos(M_PI / 6), 1e-3 * std::sin(M_PI / 6));
+  const double margin2 = gpd::kBridgeMargin * eps_b * X2.norm();
+  const gpd::Mat<2> I2 = gpd::Mat<2>::Identity();
+  EXPECT_TRUE(gpd::crack_through_bond<2>(I2, I2, X2, gpd::Vec<2>(X2 + gpd::Vec<2>(0.0, 8.0 * margin2)), sigma_b, E));
+  EXPECT_FALSE(gpd::crack_through_bond<2>(I2, I2, X2, gpd::Vec<2>(X2 + gpd::Vec<2>(0.0, 1.0 * margin2)), sigma_b, E));
+  // no stiffness: never
+  EXPECT_FALSE(gpd::crack_through_bond<2>(I2, I2, X2, gpd::Vec<2>(2.0 * X2), sigma_b, 0.0));
+}

@@ -83,30 +83,51 @@ def test_brazilian_disc(tmp_path):
     assert r.max() < 0.9, "not under the loading arcs"
 
 
+def notched_bar_dissipation(wd, dx, nsteps):
+    """examples/notched_bar (2D) at spacing dx, on two ranks: the energy dissipated per unit
+    crack area (work of the grips minus the energy left, mean over the last quarter of the
+    run), the final and the peak grip force."""
+    tag = "nb"
+    res = gpdtest.run_lmp(EXAMPLES / "notched_bar" / "in.notched_bar", wd, nprocs=2, timeout=1200,
+                          variables=dict(dx=dx, nsteps=nsteps, tag=tag))
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    h = np.loadtxt(wd / f"{tag}.txt")
+    t = h[:, 0] * 3e-5 * dx
+    work = np.concatenate([[0.0], np.cumsum(0.5 * (h[1:, 1] + h[:-1, 1]) * np.diff(t))])
+    g = (work - (h[:, 2] - h[0, 2])) / 0.01    # ligament 10 mm, per m of thickness
+    return g[int(0.75 * len(g)):].mean(), h[-1, 5], -h[:, 5].min()
+
+
 @pytest.mark.slow
 def test_softening_dissipates_the_fracture_energy(tmp_path):
     """law softening: a notched granite bar (examples/notched_bar, 20 x 40 mm, ligament 10 mm)
     pulled into two pieces dissipates G_f = 30.4 J/m^2 per unit crack area within 10 % at
     dx = 0.5 mm and 0.25 mm (work of the grips minus the energy left, mean over the last
     quarter of the run, after separation). Two ranks each. About 4 minutes."""
-    G_F, LIGAMENT = 30.4, 0.01
+    G_F = 30.4
     out = {}
     for dx in (5e-4, 2.5e-4):
         wd = tmp_path / f"dx{dx:g}"
         wd.mkdir()
-        tag = "nb"
-        res = gpdtest.run_lmp(EXAMPLES / "notched_bar" / "in.notched_bar", wd, nprocs=2, timeout=1200,
-                              variables=dict(dx=dx, nsteps=int(round(24000 * 5e-4 / dx)), tag=tag))
-        assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
-        h = np.loadtxt(wd / f"{tag}.txt")
-        t = h[:, 0] * 3e-5 * dx
-        work = np.concatenate([[0.0], np.cumsum(0.5 * (h[1:, 1] + h[:-1, 1]) * np.diff(t))])
-        g = (work - (h[:, 2] - h[0, 2])) / LIGAMENT
-        out[dx] = g[int(0.75 * len(g)):].mean()
+        out[dx], f_end, f_peak = notched_bar_dissipation(wd, dx, int(round(24000 * 5e-4 / dx)))
         print(f"notched bar dx {dx * 1e3:g} mm: dissipated {out[dx]:.2f} J/m^2 = {out[dx] / G_F:.4f} G_f; "
-              f"final grip force {h[-1, 5]:.0f} N (peak {-h[:, 5].min():.0f} N)")
+              f"final grip force {f_end:.0f} N (peak {f_peak:.0f} N)")
     for dx, g in out.items():
         assert abs(g / G_F - 1.0) < 0.10, f"dx {dx}: {g:.2f} J/m^2"
+
+
+def test_softening_coarse_bar_dissipates_the_fracture_energy(tmp_path):
+    """The same bar at dx = 1 mm (ten particles across the ligament): the energy the breaks
+    release is part of each bond's share of G_f (theory eq. 24e), and bonds that a crack opens
+    without loading them break (eq. 22f), so the bar in two pieces has dissipated G_f within
+    5 % (before: release on top of G_f, and one in seven bonds across the ligament left intact
+    and stressless, 1.10 G_f at this spacing against 0.95 at 0.5 mm). About 10 s."""
+    G_F = 30.4
+    g, f_end, f_peak = notched_bar_dissipation(tmp_path, 1e-3, 12000)
+    print(f"notched bar dx 1 mm: dissipated {g:.2f} J/m^2 = {g / G_F:.4f} G_f; final grip force {f_end:.0f} N "
+          f"(peak {f_peak:.0f} N)")
+    assert abs(f_end) < 0.05 * f_peak, "the bar must be in two pieces"
+    assert abs(g / G_F - 1.0) < 0.05
 
 
 def test_softening_same_on_one_and_two_ranks(tmp_path):

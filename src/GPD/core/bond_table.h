@@ -25,6 +25,7 @@ constexpr int kFlaw = 8;
 constexpr int kCohesive = 16;    // broken, still carrying a cohesive traction (law softening)
 constexpr int kPending = 32;     // broken at the end of a step, still intact for the forces until
                                  // the next step's force evaluation (exact continuation of runs)
+constexpr int kUncharged = 64;   // cohesive, the energy its break released not yet charged to it
 }    // namespace bond_bits
 
 enum class BreakReason { Tension, Shear, Flaw };

@@ -1,8 +1,9 @@
-// Cohesive traction of a broken bond under law softening (doc/theory.rst §3.5, eqs. 24a-24c).
+// Cohesive traction of a broken bond under law softening (doc/theory.rst §3.5, eqs. 24a-24c, 24e).
 // A bond broken at its tensile strength sigma_b = lambda sigma_t carries the central force
 // A_ij t(w) while it opens, w = |x_ij| - r_b (r_b: its length at the break): t falls linearly
 // to zero at w_c = kappa 2 G_f / sigma_b and unloads towards the origin, never stiffer than
-// the bond was elastically (w_e = sigma_b r_b / E).
+// the bond was elastically (w_e = sigma_b r_b / E). The elastic energy the break itself
+// released is part of the bond's fracture energy: it shortens w_c (eq. 24e).
 #ifndef GPD_CORE_COHESIVE_H
 #define GPD_CORE_COHESIVE_H
 
@@ -24,10 +25,12 @@ inline double crack_area_share(int dim, double volume, double sum_reference_leng
   return sum_reference_lengths > 0.0 ? 2.0 * dim * volume / sum_reference_lengths : 0.0;
 }
 
-// The history of one cohesive bond: its length at the break and its largest opening so far.
+// The history of one cohesive bond: its length at the break, its largest opening so far and
+// the elastic energy its break released (eq. 24e).
 struct CohesiveState {
   double r_break = 0.0;
   double w_max = 0.0;
+  double released = 0.0;
 };
 
 struct CohesiveLaw {
@@ -40,20 +43,31 @@ struct CohesiveLaw {
   {
   }
 
-  // Traction at the current length r (eq. 24a), updating the history; fully_open is set when
-  // the largest opening has reached w_c (a free crack face from then on, no traction).
-  double traction(double r, CohesiveState &st, bool &fully_open) const
+  // Critical opening of a bond of crack-area weight `area` whose break released the elastic
+  // energy st.released (eq. 24e): the bond's share of G_f, area sigma_b w_c / 2, less what the
+  // break already dissipated; 0 when the break released all of it.
+  double critical_opening(const CohesiveState &st, double area) const
   {
+    if (!(area > 0.0)) return w_c;
+    return std::max(0.0, w_c - 2.0 * st.released / (area * sigma_b));
+  }
+
+  // Traction at the current length r (eq. 24a) for a bond of crack-area weight `area`, updating
+  // the history; fully_open is set when the largest opening has reached the critical opening
+  // (a free crack face from then on, no traction).
+  double traction(double r, CohesiveState &st, double area, bool &fully_open) const
+  {
+    const double wc = critical_opening(st, area);
     const double w = r - st.r_break;
     double t = 0.0;
     if (w >= st.w_max) {
-      t = sigma_b * std::max(0.0, 1.0 - w / w_c);
+      t = wc > 0.0 ? sigma_b * std::max(0.0, 1.0 - w / wc) : 0.0;
       st.w_max = w;
     } else if (w > 0.0) {
       const double w_e = sigma_b * st.r_break / youngs;
-      t = sigma_b * (1.0 - st.w_max / w_c) * w / std::max(st.w_max, w_e);
+      t = sigma_b * (1.0 - st.w_max / wc) * w / std::max(st.w_max, w_e);
     }
-    fully_open = st.w_max >= w_c;
+    fully_open = st.w_max >= wc;
     return fully_open ? 0.0 : t;
   }
 };

@@ -130,6 +130,25 @@ inline bool bonds_screened(double b_i, double b_max, double lambda_min, double m
   return 0.5 * (b_i + b_max) < margin * lambda_min;
 }
 
+// A crack through an intact bond (theory eq. 22f). The corrected gradient judges a particle by
+// its support, so the two sides of a crack can each be at rest while a bond between them
+// stretches with the crack and carries nothing. The bond fails in tension once it is longer
+// than its reference length, and than the deformation gradient of either side makes it, by
+// more than kBridgeMargin times the opening at which it would carry its tensile strength
+// elastically, sigma_b |X| / E. The margin is above the error of F next to broken bonds
+// (decisions.rst, "Cracks through intact bonds").
+constexpr double kBridgeMargin = 3.0;
+
+template <int D>
+inline bool crack_through_bond(const Mat<D> &Fi, const Mat<D> &Fj, const Vec<D> &X, const Vec<D> &x, double sigma_b,
+                               double youngs)
+{
+  if (!(youngs > 0.0)) return false;
+  const double margin = kBridgeMargin * sigma_b * X.norm() / youngs;
+  const double r = x.norm();
+  return r - X.norm() > margin && r - std::max((Fi * X).norm(), (Fj * X).norm()) > margin;
+}
+
 }    // namespace gpd
 
 #endif
