@@ -120,8 +120,8 @@ def test_softening_coarse_bar_dissipates_the_fracture_energy(tmp_path):
     """The same bar at dx = 1 mm (ten particles across the ligament): the energy the breaks
     release is part of each bond's share of G_f (theory eq. 24e), and bonds that a crack opens
     without loading them break (eq. 22f), so the bar in two pieces has dissipated G_f within
-    5 % (before: release on top of G_f, and one in seven bonds across the ligament left intact
-    and stressless, 1.10 G_f at this spacing against 0.95 at 0.5 mm). About 10 s."""
+    5 % (before: the release on top of G_f, and bonds across the crack left intact and
+    stressless; 1.10 G_f at this spacing against 0.95 at 0.5 mm). About 10 s."""
     G_F = 30.4
     g, f_end, f_peak = notched_bar_dissipation(tmp_path, 1e-3, 12000)
     print(f"notched bar dx 1 mm: dissipated {g:.2f} J/m^2 = {g / G_F:.4f} G_f; final grip force {f_end:.0f} N "
