@@ -541,10 +541,7 @@ void FixGPDDamage::evaluate()
   const int dim = domain->dimension;
   const bool by_particle = screen && lambda_ready;
   if (by_particle && quiet_step(solid)) {
-    if (dim == 2)
-      break_bridges<2>(solid);
-    else
-      break_bridges<3>(solid);
+    break_bridges(solid);
     bonds->commit_breaks();
     return;
   }
@@ -631,10 +628,7 @@ void FixGPDDamage::evaluate()
       if (softening) start_cohesive(t, i, k, r);    // the crack opens against a cohesive traction
     }
   }
-  if (dim == 2)
-    break_bridges<2>(solid);
-  else
-    break_bridges<3>(solid);
+  break_bridges(solid);
   bonds->commit_breaks();
 }
 
@@ -652,17 +646,23 @@ void FixGPDDamage::start_cohesive(const gpd::BondTable &t, int i, int k, double 
 // law softening, intact bonds across an opening crack (eq. 22f): next to damage (a particle
 // with a broken bond at either end), a bond longer than its reference length and than either
 // side's deformation makes it, by more than its elastic opening at strength, fails in tension.
-// Collective (the damage of the ghosts is communicated); both ends decide from the same data.
-template <int D> void FixGPDDamage::break_bridges(const GPDSolidState &solid)
+// Collective (the damage of the ghosts is communicated into the ghost rows of `damage`, which
+// grow_arrays sizes for them); both ends decide from the same data.
+void FixGPDDamage::break_bridges(const GPDSolidState &solid)
 {
   if (!softening || bonds->broken_total() == 0.0) return;
-  const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
-  damage_all.assign(nall, 0.0);
-  std::copy(damage, damage + nlocal, damage_all.begin());
   comm_fields.clear();
-  comm_fields.add(damage_all.data(), 1, 1);
+  comm_fields.add(damage, 1, 1);
   comm->forward_comm(this, comm_fields.width());
+  if (domain->dimension == 2)
+    break_bridges<2>(solid);
+  else
+    break_bridges<3>(solid);
+}
+
+template <int D> void FixGPDDamage::break_bridges(const GPDSolidState &solid)
+{
+  const int nlocal = atom->nlocal;
 
   const gpd::BondTable t = bonds->table();
   const gpd::SolidModel &model = pair->model();
@@ -676,7 +676,7 @@ template <int D> void FixGPDDamage::break_bridges(const GPDSolidState &solid)
       if (!t.intact(i, k) || bonds->pending(i, k)) continue;
       const int j = t.partner_of(i, k);
       if (j < 0 || !(mask[j] & groupbit) || !model.has_material(type[j])) continue;
-      if (damage_all[i] == 0.0 && damage_all[j] == 0.0) continue;
+      if (damage[i] == 0.0 && damage[j] == 0.0) continue;
       const bool free_i = !solid.has_gradient(i), free_j = !solid.has_gradient(j);
       if (free_i && free_j) continue;
       // a free fragment takes the deformation of the other side

@@ -88,12 +88,11 @@ class FixGPDDamage : public Fix {
   std::vector<double> gauge;      // failure gauge of local and ghost atoms, work array
   std::vector<double> bound;      // upper bound of the gauge of local and ghost atoms, work array
   std::vector<double> area;       // crack-area share of local and ghost atoms (eq. 24b)
-  std::vector<double> damage_all;       // D_i of local and ghost atoms (eq. 22f)
   std::vector<double> release_share;    // energy released per bond lost, local and ghost atoms (eq. 24e)
   double cohesive_work_local = 0.0;    // work done on the cohesive law by this rank's bonds
   bool in_setup = false;
   GPDCommFields comm_fields;
-  double *damage;       // per-atom D_i (eq. 24), migrates with the atoms
+  double *damage;       // per-atom D_i (eq. 24), migrates with the atoms; ghost rows: break_bridges
   int ndamage;          // rows allocated in damage, lambda_min and mixed
   // screen yes: per atom the smallest strength factor of its bonds (computed once, when the
   // bonds exist) and 1 if a partner has another type with a material (such bonds are never
@@ -106,6 +105,7 @@ class FixGPDDamage : public Fix {
   void apply_flaws();
   void evaluate();
   void update_damage();
+  void break_bridges(const struct GPDSolidState &solid);
   template <int D> void break_bridges(const struct GPDSolidState &solid);
   void start_cohesive(const gpd::BondTable &t, int i, int k, double r);
   void screen_bounds();
