@@ -54,7 +54,7 @@ def run_case(beta, mu, dx=DX, law="brittle", strain_end=0.0030, dumpevery=100, g
     EX.mkdir(parents=True, exist_ok=True)
     cmd = [str(LMP), "-in", "../in.frictional_flaw", "-log", f"log.{tag}", "-screen", "none",
            "-var", "tag", tag, "-var", "beta", str(beta), "-var", "mu", str(mu), "-var", "dx", str(dx),
-           "-var", "strain_end", str(strain_end), "-var", "dumpevery", str(int(round(dumpevery * DX / dx)))]
+           "-var", "strain_end", str(strain_end), "-var", "dumpevery", str(max(1, int(round(dumpevery * DX / dx))))]
     if law != "brittle":
         cmd += ["-var", "dargs", f"law {law}" + (f" G_f {gf:g}" if gf else "")]
     subprocess.run(cmd, cwd=EX, check=True)
@@ -134,6 +134,10 @@ def main():
                     help="with --law softening: fracture energy G_f (J/m^2) instead of the material file's 30.4")
     ap.add_argument("--tag", default="", help="write results_<tag>.json/.md, no figure (a study beside the bench)")
     args = ap.parse_args()
+    if args.gf is not None and (args.law != "softening" or not args.gf > 0.0):
+        ap.error("--gf needs --law softening and a fracture energy > 0 (J/m^2)")
+    if not args.dx > 0.0 or args.dumpevery < 1:
+        ap.error("--dx must be > 0 (m) and --dumpevery >= 1")
     cases = [(b, m) for m in args.mus for b in args.betas]
     with ThreadPoolExecutor(args.jobs) as ex:
         res = list(ex.map(lambda bm: run_case(*bm, dx=args.dx, law=args.law, strain_end=args.strain_end,
